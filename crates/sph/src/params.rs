@@ -78,9 +78,11 @@ pub struct SphParams {
     pub eos: Eos,
     /// Artificial sound speed. Default `Auto { factor: 10 }`.
     pub sound_speed: SoundSpeed,
-    /// Monaghan artificial-viscosity alpha (Challa eq. 20-21), dimensionless. Default 0.02:
-    /// enough to keep the particle order with delta-SPH on, small enough that the effective
-    /// viscosity alpha h c0 / 8 does not slow a dam-break front measurably.
+    /// Monaghan artificial-viscosity alpha (Challa eq. 20-21), dimensionless. Default 0.05:
+    /// it damps a particle mode of a few g that follows the peak of heavy, slow slams (the
+    /// ripple of a 60 kg/m wedge at 5 m/s: 4.3 g at 0.02, 1.5 g at 0.05), and the effective
+    /// viscosity alpha h c0 / 8 leaves a dam-break front within 2.5 % of PySPH's (alpha 0.1,
+    /// no delta-SPH). results/validation/sph.md, sections 2 and 5.
     pub alpha: f64,
     /// Monaghan artificial-viscosity beta (the quadratic, shock term), dimensionless. Default 0
     /// (no shocks at Mach 0.1).
@@ -109,7 +111,7 @@ impl Default for SphParams {
             h_over_dx: 1.5,
             eos: Eos::TAIT_WATER,
             sound_speed: SoundSpeed::default(),
-            alpha: 0.02,
+            alpha: 0.05,
             beta: 0.0,
             delta: 0.1,
             cfl: 0.2,

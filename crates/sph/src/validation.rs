@@ -12,7 +12,8 @@
 //!   von Karman and Wagner forces of `splash_models::rigid::RigidProblem` and, for the
 //!   cylinder, Campbell & Weynberg's (1980) fit of their drop tests.
 //! - [`sphere_free_drop`]: a free drop refined three times, against `rigid-vk` and
-//!   `rigid-wagner`.
+//!   `rigid-wagner`; on [`bingman_sphere`] also against Bingman's drop tests (Section V of
+//!   the seed, [`BingmanRigidPeak`]).
 //! - [`challa_drop`], [`challa_sensitivity`]: the drop tests of Challa et al. (2014) (the
 //!   seed), Tables 1 and 3 (experiment and LS-DYNA ALE, in `shared/data/challa_table*.csv`),
 //!   on the geometry of [`challa_body`], whose dimensions are the seed's text and Table 4's
@@ -20,7 +21,7 @@
 //!
 //! The functions run on the current rayon pool (the tests and the report run them on one
 //! thread) and return plain structs of numbers; they do no I/O (the Challa tables are read by
-//! the caller, from [`challa_table_path`]).
+//! the caller, from [`shared_data_path`]).
 
 use crate::entry::{EntryMotion, EntryParams, EntryRun, simulate_entry};
 use crate::{FluidBlock, Geometry, Scene, Simulation, SphParams, Tank};
@@ -495,12 +496,28 @@ impl SphereDrop {
     }
 }
 
-/// Free drop of a sphere (R = 0.1 m, 2 kg, 5 m/s; axisymmetric) at 10 k particles per
-/// reference half-width and k per von Karman peak depth for each k of `refinements` (1, 2, 4
-/// halve the spacing twice), every other setting the default, beside `rigid-vk` and
-/// `rigid-wagner` at the same inputs.
-pub fn sphere_free_drop(refinements: &[f64]) -> SphereDrop {
-    let c = case(Body::Sphere { radius_m: 0.1 }, 5.0, 2.0);
+/// The light sphere: R = 0.1 m, 2 kg, 5 m/s (axisymmetric). Its rigid-model peak comes late,
+/// at y/R ~ 0.2, where a flat disc of the waterline's radius (the added mass both rigid models
+/// assume) no longer stands for a sphere, and the SPH's largest value comes within a spacing
+/// of first contact, so it is kept as a check of the bounds, not of convergence.
+pub fn light_sphere() -> Case {
+    case(Body::Sphere { radius_m: 0.1 }, 5.0, 2.0)
+}
+
+/// Bingman's drop-test sphere (`bingman-1967-water-impact-loads-on-structures.txt`, Section
+/// V and Table VIII): R = 24 in, W = 30 lb, V0 = 10 ft/s, in SI. Its rigid-body peak comes at
+/// y/R ~ 0.016, well inside the rigid models' flat-disc range, and was measured: the
+/// `rigid` row of `bingman_section_v_peaks.csv` ([`BingmanRigidPeak`]).
+pub fn bingman_sphere() -> Case {
+    const FT: f64 = 0.3048;
+    const LB: f64 = 0.453_592_37;
+    case(Body::Sphere { radius_m: 2.0 * FT }, 10.0 * FT, 30.0 * LB)
+}
+
+/// Free drop of the sphere case `c` at 10 k particles per reference half-width and k per von
+/// Karman peak depth for each k of `refinements` (1, 2, 4 halve the spacing twice), every
+/// other setting the default, beside `rigid-vk` and `rigid-wagner` at the same inputs.
+pub fn sphere_free_drop(c: &Case, refinements: &[f64]) -> SphereDrop {
     let levels = refinements
         .iter()
         .map(|&k| {
@@ -510,13 +527,57 @@ pub fn sphere_free_drop(refinements: &[f64]) -> SphereDrop {
                 peak_depth_resolution: k,
                 ..EntryParams::default()
             };
-            FreeDropRun::of(&c, &p)
+            FreeDropRun::of(c, &p)
         })
         .collect();
     SphereDrop {
-        rigid_vk_g: rigid_peak_g(&c, Theory::VonKarman),
-        rigid_wagner_g: rigid_peak_g(&c, Theory::Wagner),
+        rigid_vk_g: rigid_peak_g(c, Theory::VonKarman),
+        rigid_wagner_g: rigid_peak_g(c, Theory::Wagner),
         levels,
+    }
+}
+
+/// The measured rigid-body-type peak of Bingman's drop tests ([`bingman_sphere`]): the row
+/// `rigid` of `bingman_section_v_peaks.csv`, with the spread the seed's Section V states
+/// beside it ("peak experimental values obtained from the data reduction ranged only from 16g
+/// to 20.8g", estimated at 0.002-0.003 s after contact).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BingmanRigidPeak {
+    /// The drops' contact velocity, ft/s.
+    pub v0_fps: f64,
+    /// The sphere's radius, in.
+    pub radius_in: f64,
+    /// The model's weight, lb.
+    pub weight_lb: f64,
+    /// Bingman's rigid-body theory (Table VIII's row R 2 ft, 10 ft/s, 30 lb), g.
+    pub theory_g: f64,
+    /// The average over drops 4-6 of the rigid-body-type peak, g.
+    pub experiment_g: f64,
+    /// The lowest and highest single-drop peaks of Section V's text, g.
+    pub range_g: (f64, f64),
+    /// When the measured peak came, s after contact (Section V's text).
+    pub t_peak_s: (f64, f64),
+}
+
+impl BingmanRigidPeak {
+    /// The `rigid` row of `bingman_section_v_peaks.csv` (`csv`: the file's text, header
+    /// `h_in,V0_fps,R_in,W_lb,theory_peak_g,experiment_peak_g,...`). `None` if the row or its
+    /// numbers are missing.
+    pub fn from_csv(csv: &str) -> Option<BingmanRigidPeak> {
+        let row: Vec<&str> = csv
+            .lines()
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .find(|f| f.first() == Some(&"rigid"))?;
+        let num = |i: usize| row.get(i).and_then(|x| x.parse::<f64>().ok());
+        Some(BingmanRigidPeak {
+            v0_fps: num(1)?,
+            radius_in: num(2)?,
+            weight_lb: num(3)?,
+            theory_g: num(4)?,
+            experiment_g: num(5)?,
+            range_g: (16.0, 20.8),
+            t_peak_s: (0.002, 0.003),
+        })
     }
 }
 
@@ -605,9 +666,9 @@ fn challa_cone(nose_radius_m: f64) -> Body {
 pub const CHALLA_TABLES: [(f64, &str); 2] =
     [(2.03, "challa_table1.csv"), (3.5, "challa_table3.csv")];
 
-/// Where the repository keeps the file `name` of [`CHALLA_TABLES`] (`shared/data/`); the
-/// caller reads it.
-pub fn challa_table_path(name: &str) -> String {
+/// Where the repository keeps the published table `name` (`shared/data/`: the files of
+/// [`CHALLA_TABLES`], `bingman_section_v_peaks.csv`); the caller reads it.
+pub fn shared_data_path(name: &str) -> String {
     format!("{}/../../../shared/data/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 

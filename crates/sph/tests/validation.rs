@@ -266,14 +266,17 @@ fn hydrostatic_tank_settles_to_rho_g_h() {
 /// for and what was found:
 ///
 /// - Against PySPH's WCSPH (`PYSPH_FRONT`, a different kernel, viscosity, boundary treatment and
-///   integrator, no delta-SPH): within 2.5 % at every time (measured within 1 %). So the
-///   front detection, the wall offset, alpha (0.02 here, 0.1 there), delta-SPH and the initial
+///   integrator, no delta-SPH): within 3 % at every time (measured within 2.5 %, the largest
+///   at T = 2.95, where the thin late front is slowed by the effective viscosity
+///   alpha h c0 / 8; at alpha = 0.02 it was within 1 %, and the bound 2.5 %). So the front
+///   detection, the wall offset, alpha (0.05 here, 0.1 there), delta-SPH and the initial
 ///   hydrostatic state are not what puts the front ahead of the experiment.
-/// - Refinement (a/dx = 20, 40, 80 measured: Z(1.212) = 1.661, 1.720, 1.742; Z(2.95) = 3.774,
-///   3.893, 3.943): the front moves *further* ahead as dx falls, converging (order about 1.4)
-///   on the ideal-fluid front, so resolution does not explain the lead either.
+/// - Refinement (a/dx = 20, 40, 80 measured: Z(1.212) = 1.629, 1.699, 1.726; Z(2.95) = 3.704,
+///   3.804, 3.900): the front moves *further* ahead as dx falls (at T = 1.212 converging at
+///   order about 1.4; at T = 2.95 not yet, the artificial viscosity falling with h), so
+///   resolution does not explain the lead either.
 /// - Against Martin & Moyce: ahead at every time and within 20 %; within 12 % from T = 2.2.
-///   The issue's 10 % over T <= 3 is NOT met (largest error +19 % at T = 1.21): the ideal fluid,
+///   The issue's 10 % over T <= 3 is NOT met (largest error +18 % at T = 1.21): the ideal fluid,
 ///   released at once from a free-slip floor, runs ahead of an experiment whose column was freed
 ///   by pulling a diaphragm away and whose thin surge tip meets floor friction; the lead builds
 ///   up in the first T ~ 1 and the front speed afterwards matches the experiment's.
@@ -291,7 +294,7 @@ fn dam_break_surge_front_against_martin_and_moyce() {
             100.0 * err,
             100.0 * code
         );
-        assert!(code.abs() < 0.025, "T = {t}: front {f} against PySPH's {p}");
+        assert!(code.abs() < 0.03, "T = {t}: front {f} against PySPH's {p}");
         assert!(err > 0.0 && err < 0.20, "T = {t}: front {f} against {z}");
         if t >= 2.2 {
             assert!(err < 0.12, "T = {t}: front {f} against {z}");
@@ -383,7 +386,7 @@ fn constant_velocity_wedge_between_von_karman_and_wagner() {
     assert!(c_wet > 0.5 * (c_vk + c_w), "wetted half-width {c_wet}");
 }
 
-/// Free drop of a sphere, [`validation::sphere_free_drop`] (R = 0.1 m, 2 kg, 5 m/s;
+/// Free drop of the light sphere, [`validation::light_sphere`] (R = 0.1 m, 2 kg, 5 m/s;
 /// axisymmetric) at 10, 20 and 40 particles per reference half-width (and 1, 2, 4 per von
 /// Karman peak depth, so that the spacing halves each time), every other setting the default:
 /// the filtered peak deceleration lies between `rigid-vk` and `rigid-wagner` at the same
@@ -392,11 +395,14 @@ fn constant_velocity_wedge_between_von_karman_and_wagner() {
 /// contact line's speed at the von Karman peak depth (11 mm: 2.3 V0), so c0 = 113 m/s at every
 /// level; with the old rule (10 V0 = 50 m/s) the acoustic start leaked through the 1 kHz
 /// filter into the peak at fine resolution (22.4, 24.0, 21.7 g: not monotone). Measured: 27.4,
-/// 23.2, 20.9 g, p = 0.8.
+/// 23.1, 19.9 g, p = 0.4 (rigid-vk 19.7 g): every peak within about a spacing of first
+/// contact, so this checks the bounds; the convergence to a measured value is
+/// [`bingman_sphere_against_the_drop_tests`].
 #[test]
 #[ignore = "long: ~20 s in release"]
 fn sphere_free_drop_between_rigid_models_and_converging() {
-    let m = one_thread(|| validation::sphere_free_drop(&[1.0, 2.0, 4.0]));
+    let m =
+        one_thread(|| validation::sphere_free_drop(&validation::light_sphere(), &[1.0, 2.0, 4.0]));
     let (vk, w) = (m.rigid_vk_g, m.rigid_wagner_g);
     for l in &m.levels {
         println!(
@@ -425,20 +431,92 @@ fn sphere_free_drop_between_rigid_models_and_converging() {
     );
 }
 
+/// Bingman's drop tests of a 4 ft sphere ([`validation::bingman_sphere`]: R = 24 in, 30 lb,
+/// 10 ft/s; `bingman-1967-water-impact-loads-on-structures.txt`, Section V): the rigid-body-
+/// type peak averaged over drops 4-6 is 18.1 g (`bingman_section_v_peaks.csv`, row `rigid`),
+/// single drops 16-20.8 g, at 2-3 ms after contact; Bingman's rigid theory gave 14.38 g
+/// (Table VIII, row R 2 ft, 10 ft/s, 30 lb). The free drop at k = 1, 2, 4 (10 k particles per
+/// reference half-width, k per von Karman peak depth; every other setting the default):
+/// - `rigid-vk` reproduces Bingman's theory within 2 % (the inputs are his);
+/// - the peak converges monotonically, the two finest levels between `rigid-vk` and
+///   `rigid-wagner`;
+/// - the finest level's peak lies in the measured 16-20.8 g, within half a millisecond of the
+///   measured 2-3 ms.
+///
+/// Measured: 21.86, 17.77, 17.70 g (the coarsest on the first-contact transient, at 0.1 ms;
+/// the finest at 1.94 ms); rigid-vk 14.22 g, rigid-wagner 21.43 g.
+#[test]
+#[ignore = "long: ~3 min in release"]
+fn bingman_sphere_against_the_drop_tests() {
+    let path = validation::shared_data_path("bingman_section_v_peaks.csv");
+    let csv = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let x = validation::BingmanRigidPeak::from_csv(&csv).expect("row `rigid`");
+    let c = validation::bingman_sphere();
+    let Body::Sphere { radius_m } = c.body else {
+        panic!("not a sphere")
+    };
+    assert!((c.velocity_m_s / 0.3048 - x.v0_fps).abs() < 1e-9);
+    assert!((radius_m / 0.0254 - x.radius_in).abs() < 1e-9);
+    assert!((c.mass_kg.expect("mass") / 0.453_592_37 - x.weight_lb).abs() < 1e-9);
+    let m = validation::sphere_free_drop(&c, &[1.0, 2.0, 4.0]);
+    let (vk, w) = (m.rigid_vk_g, m.rigid_wagner_g);
+    for l in &m.levels {
+        println!(
+            "Bingman sphere, k = {}: peak {:.2} g at {:.2} ms ({} particles, {} steps)",
+            l.resolution / 10.0,
+            l.peak_g,
+            1e3 * l.t_peak_s,
+            l.info.fluid_particles,
+            l.info.steps
+        );
+    }
+    println!(
+        "Bingman sphere: rigid-vk {vk:.2} g (Bingman's theory {:.2}), rigid-wagner {w:.2} g, \
+         experiment {:.1} g ({}-{}); observed order {:.2}",
+        x.theory_g,
+        x.experiment_g,
+        x.range_g.0,
+        x.range_g.1,
+        m.observed_order()
+    );
+    assert!((vk / x.theory_g - 1.0).abs() < 0.02, "rigid-vk {vk} g");
+    let g: Vec<f64> = m.levels.iter().map(|l| l.peak_g).collect();
+    let (d1, d2) = (g[0] - g[1], g[1] - g[2]);
+    assert!(
+        d1 * d2 > 0.0 && d2.abs() < d1.abs(),
+        "not converging monotonically: {g:?}"
+    );
+    for &p in &g[1..] {
+        assert!(p > vk && p < w, "peak {p} g outside [{vk}, {w}]");
+    }
+    let finest = m.levels[2];
+    assert!(
+        finest.peak_g >= x.range_g.0 && finest.peak_g <= x.range_g.1,
+        "peak {} g outside the measured {:?}",
+        finest.peak_g,
+        x.range_g
+    );
+    assert!(
+        finest.t_peak_s > x.t_peak_s.0 - 5e-4 && finest.t_peak_s < x.t_peak_s.1 + 5e-4,
+        "peak at {} s",
+        finest.t_peak_s
+    );
+}
+
 /// Free drop of the hull section of `studies/sph-wedge-pitch.toml` ([`validation::hull_section`]:
 /// a 25 deg wedge, 60 kg/m, here at 5 m/s), at 40 particles per reference half-width, its
-/// loads read through 200 Hz: the peak lies between `rigid-vk` and `rigid-wagner` at the same
-/// inputs. A slam this heavy and slow peaks 5-15 ms after contact, where the SPH force carries
-/// a 400-800 Hz oscillation of a few g (not the tank: it is read before the first echo), so at
-/// Challa's 1 kHz the peak is the oscillation's top (1.2 x Wagner); the rigid models' own peaks
-/// move by less than 0.1 % through the 200 Hz filter. Measured: 18.8 g (0.83 of Wagner's 22.7 g;
-/// von Karman 14.5 g). See results/validation/sph.md, section 5.
+/// loads read through Challa's 1 kHz: the peak lies between `rigid-vk` and `rigid-wagner` at
+/// the same inputs, before the tank's first echo. A slam this heavy and slow peaks 5-15 ms
+/// after contact, where the SPH force carries a particle mode of a few g; at alpha = 0.02 the
+/// 1 kHz peak was its top (27.3 g, 1.2 x Wagner), at the default 0.05 it is damped threefold.
+/// Measured: 20.75 g at 5.4 ms (0.91 of Wagner's 22.7 g at 5.5 ms; von Karman 14.5 g). See
+/// results/validation/sph.md, section 5.
 #[test]
 #[ignore = "long: ~30 s in release"]
 fn hull_section_free_drop_between_rigid_models() {
-    let r = one_thread(|| validation::wedge_free_drop(5.0, 40.0, 200.0));
+    let r = one_thread(|| validation::wedge_free_drop(5.0, 40.0, 1000.0));
     println!(
-        "hull section 5 m/s, resolution 40, 200 Hz: peak {:.2} g at {:.2} ms (echo {:.1} ms); \
+        "hull section 5 m/s, resolution 40, 1 kHz: peak {:.2} g at {:.2} ms (echo {:.1} ms); \
          rigid-vk {:.2} g, rigid-wagner {:.2} g",
         r.run.peak_g,
         1e3 * r.run.t_peak_s,
@@ -475,7 +553,7 @@ fn challa_drop_tests() {
     let mut by_mass = Vec::new();
     let mut ratios = Vec::new();
     for (mass, name) in validation::CHALLA_TABLES {
-        let path = validation::challa_table_path(name);
+        let path = validation::shared_data_path(name);
         let csv = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
         let mut series = Vec::new();
         for row in validation::challa_table(mass, &csv) {
