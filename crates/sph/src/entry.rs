@@ -60,8 +60,9 @@ pub struct EntryParams {
     /// Particles across the depth of the von Karman impact peak, at least: the spacing is the
     /// smaller of c_ref / resolution and y_peak / this, dimensionless. Default 2. Only light
     /// round bodies are finer for it, and cost more: Bingman's 30 lb, 4 ft sphere at 20 ft/s
-    /// (peak at 8 mm) takes 18 s instead of 1 s on one core, and gives 77 g (75 g converged;
-    /// rigid-vk 57, rigid-wagner 86) instead of 92.
+    /// (peak at 8 mm) takes 18 s instead of 3 s on one core, and gives 71.6 g (68.6 g at twice
+    /// the resolution; rigid-vk 56.9, rigid-wagner 85.7) instead of 76.3; at 10 ft/s, where
+    /// Bingman measured 18.1 g, 17.8 g (results/validation/sph.md, section 4a).
     pub peak_depth_resolution: f64,
     /// Tank half-width (2-D) or radius (axisymmetric) in units of c_ref. Default 4: the
     /// disturbance of a body decays like (c/x)^2, so the walls change the load by ~1 %.

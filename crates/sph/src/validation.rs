@@ -486,14 +486,6 @@ impl SphereDrop {
         let g = |k: usize| self.levels[n - 3 + k].peak_g;
         ((g(0) - g(1)) / (g(1) - g(2))).log2()
     }
-
-    /// The Richardson extrapolation of the peak at the observed order, from the finest
-    /// level, g.
-    pub fn extrapolated_g(&self) -> f64 {
-        let n = self.levels.len();
-        let g = |k: usize| self.levels[n - 3 + k].peak_g;
-        g(2) - (g(1) - g(2)) / (2f64.powf(self.observed_order()) - 1.0)
-    }
 }
 
 /// The light sphere: R = 0.1 m, 2 kg, 5 m/s (axisymmetric). Its rigid-model peak comes late,

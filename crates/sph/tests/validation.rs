@@ -416,10 +416,8 @@ fn sphere_free_drop_between_rigid_models_and_converging() {
     }
     let g: Vec<f64> = m.levels.iter().map(|l| l.peak_g).collect();
     println!(
-        "sphere: rigid-vk {vk:.2} g, rigid-wagner {w:.2} g; observed order {:.2}, \
-         Richardson extrapolation {:.2} g",
-        m.observed_order(),
-        m.extrapolated_g()
+        "sphere: rigid-vk {vk:.2} g, rigid-wagner {w:.2} g; observed order {:.2}",
+        m.observed_order()
     );
     for &x in &g {
         assert!(x > vk && x < w, "peak {x} g outside [{vk}, {w}]");
