@@ -262,7 +262,12 @@ fn sphere(out: &mut String) {
          keel that looks flat to the kernel; at k = 2 on a plateau that holds to about \
          1.75 ms), while at k = 4 that transient has fallen to {:.2} g and the peak is the \
          slam's own; the formal observed order ({:.1}) only says that the last step changed \
-         the value little.\n",
+         the value little. Measured once at k = 8 (dx 1.07 mm, 657688 particles, 22 min on one \
+         core; not rerun here): 18.06 g at 3.58 ms, its first maximum 17.26 g at 2.0 ms and the \
+         contact transient gone (11 g at 0.25 ms); the largest value is now a second hump on \
+         the oscillation of section 5. From k = 4 to 8 the peak moves by 2 % and stays within \
+         the measured spread: **17.3-18.1 g against the experiment's 18.1 g**, not a clean \
+         asymptotic sequence.\n",
         finest.peak_g,
         1e3 * finest.t_peak_s,
         100.0 * (finest.peak_g / x.experiment_g - 1.0),
