@@ -20,8 +20,8 @@
 //!   spherical-bottom radius (eq. 9-13).
 //!
 //! The functions run on the current rayon pool (the tests and the report run them on one
-//! thread) and return plain structs of numbers; they do no I/O (the Challa tables are read by
-//! the caller, from [`shared_data_path`]).
+//! thread) and return plain structs of numbers; they do no I/O (the published tables are read
+//! by the caller, from [`shared_data_path`]).
 
 use crate::entry::{EntryMotion, EntryParams, EntryRun, simulate_entry};
 use crate::{FluidBlock, Geometry, Scene, Simulation, SphParams, Tank};
@@ -490,8 +490,9 @@ impl SphereDrop {
 
 /// The light sphere: R = 0.1 m, 2 kg, 5 m/s (axisymmetric). Its rigid-model peak comes late,
 /// at y/R ~ 0.2, where a flat disc of the waterline's radius (the added mass both rigid models
-/// assume) no longer stands for a sphere, and the SPH's largest value comes within a spacing
-/// of first contact, so it is kept as a check of the bounds, not of convergence.
+/// assume) no longer stands for a sphere, and at the coarser levels the SPH's largest value
+/// comes within a spacing of first contact, so it is kept as a check of the bounds, not of
+/// convergence.
 pub fn light_sphere() -> Case {
     case(Body::Sphere { radius_m: 0.1 }, 5.0, 2.0)
 }
@@ -501,9 +502,12 @@ pub fn light_sphere() -> Case {
 /// y/R ~ 0.016, well inside the rigid models' flat-disc range, and was measured: the
 /// `rigid` row of `bingman_section_v_peaks.csv` ([`BingmanRigidPeak`]).
 pub fn bingman_sphere() -> Case {
-    const FT: f64 = 0.3048;
-    const LB: f64 = 0.453_592_37;
-    case(Body::Sphere { radius_m: 2.0 * FT }, 10.0 * FT, 30.0 * LB)
+    use splash_models::units::{FT, LB_MASS};
+    case(
+        Body::Sphere { radius_m: 2.0 * FT },
+        10.0 * FT,
+        30.0 * LB_MASS,
+    )
 }
 
 /// Free drop of the sphere case `c` at 10 k particles per reference half-width and k per von

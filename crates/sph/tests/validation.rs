@@ -453,9 +453,10 @@ fn bingman_sphere_against_the_drop_tests() {
     let Body::Sphere { radius_m } = c.body else {
         panic!("not a sphere")
     };
-    assert!((c.velocity_m_s / 0.3048 - x.v0_fps).abs() < 1e-9);
-    assert!((radius_m / 0.0254 - x.radius_in).abs() < 1e-9);
-    assert!((c.mass_kg.expect("mass") / 0.453_592_37 - x.weight_lb).abs() < 1e-9);
+    use splash_models::units::{FT, IN, LB_MASS};
+    assert!((c.velocity_m_s / FT - x.v0_fps).abs() < 1e-9);
+    assert!((radius_m / IN - x.radius_in).abs() < 1e-9);
+    assert!((c.mass_kg.expect("mass") / LB_MASS - x.weight_lb).abs() < 1e-9);
     let m = validation::sphere_free_drop(&c, &[1.0, 2.0, 4.0]);
     let (vk, w) = (m.rigid_vk_g, m.rigid_wagner_g);
     for l in &m.levels {
