@@ -12,17 +12,21 @@ use std::hint::black_box;
 const STEPS: u64 = 100;
 
 fn dam_break(c: &mut Criterion) {
-    // One worker for the whole process (criterion's state is not Send, so the bench cannot run
-    // inside `ThreadPool::install`): per-core throughput, as PySPH's serial run.
-    rayon::ThreadPoolBuilder::new()
+    // One worker, and the steps run on it (`install`): the solver's parallel loops then run
+    // where they run in a sweep, inside the pool, instead of being handed from criterion's
+    // thread to the worker and back several times a step (a thread wake-up each, which cost a
+    // quarter of the time measured from outside the pool).
+    let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
-        .build_global()
-        .expect("the global pool is configured once, here");
+        .build()
+        .expect("a one-thread pool");
     let scene = Scene::dam_break(1.0, 4.0, 4.0, 0.03);
-    let mut start = Simulation::new(&scene, &SphParams::default()).expect("dam break");
-    start
-        .run_until(1.5 / (2.0f64 * 9.81).sqrt())
-        .expect("dam break to T = 1.5");
+    let start = pool.install(|| {
+        let mut sim = Simulation::new(&scene, &SphParams::default()).expect("dam break");
+        sim.run_until(1.5 / (2.0f64 * 9.81).sqrt())
+            .expect("dam break to T = 1.5");
+        sim
+    });
     let mut g = c.benchmark_group("sph");
     g.sample_size(20);
     g.throughput(Throughput::Elements(start.fluid_count() as u64 * STEPS));
@@ -30,10 +34,12 @@ fn dam_break(c: &mut Criterion) {
         b.iter_batched(
             || start.clone(),
             |mut sim| {
-                for _ in 0..STEPS {
-                    sim.step().expect("dam break step");
-                }
-                black_box(sim.time())
+                pool.install(|| {
+                    for _ in 0..STEPS {
+                        sim.step().expect("dam break step");
+                    }
+                    black_box(sim.time())
+                })
             },
             BatchSize::LargeInput,
         )
