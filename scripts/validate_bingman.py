@@ -4,8 +4,8 @@ Usage: python3 scripts/validate_bingman.py [--splash PATH]   (default: target/re
 
 Runs `splash run` on generated studies covering every variant of the flexible-shell models
 (stiffness law, wetted-velocity fraction chi, shell mass M_s, damping ratio, virtual-mass
-constant), for the drop-test conditions of `bingman-1967-water-impact-loads-on-structures.txt`
-(shared/data/bingman_drop_tests.csv, drops 4-6: R = 24 in, E = 10.5e6 psi, h = 0.032, 0.050,
+constant), for the drop-test conditions of Bingman 1967, *Water Impact Loads on Structures*
+(data/published/bingman_drop_tests.csv, drops 4-6: R = 24 in, E = 10.5e6 psi, h = 0.032, 0.050,
 0.080 in, W about 30 lb, V0 = 10 ft/s), and compares with the experiments:
 - coupled frequency f_coupled_hz against the measured shell frequency (Table VI experiment
   column: 276, 330, 400 Hz);
@@ -24,7 +24,7 @@ import tempfile
 import pandas as pd
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DATA = os.path.join(os.path.dirname(ROOT), "shared", "data")
+DATA = os.path.join(ROOT, "data", "published")
 FT, IN, LB = 0.3048, 0.0254, 0.45359237
 
 STIFFNESS = ["eq-2.34", "max-concentrated", "kelvin"]

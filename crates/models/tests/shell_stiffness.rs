@@ -1,5 +1,5 @@
 //! The shell's spring and buckling limits against Bingman Section II (eq. 2.21-2.35, Tables II
-//! and III of `bingman-1967-water-impact-loads-on-structures.txt`, Table III in shared/data).
+//! and III of Bingman 1967, *Water Impact Loads on Structures*, Table III in data/published).
 
 mod common;
 use common::data;

@@ -227,13 +227,13 @@ fn sphere(out: &mut String) {
         "### 4a. Bingman's drop-test sphere, against the experiment\n"
     )
     .unwrap();
-    let path = validation::shared_data_path("bingman_section_v_peaks.csv");
+    let path = validation::published_data_path("bingman_section_v_peaks.csv");
     let csv = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let x = validation::BingmanRigidPeak::from_csv(&csv).expect("row `rigid`");
     let m = validation::sphere_free_drop(&validation::bingman_sphere(), &[1.0, 2.0, 4.0]);
     writeln!(
         out,
-        "R = {} in, {} lb, {} ft/s (`bingman-1967-water-impact-loads-on-structures.txt`, \
+        "R = {} in, {} lb, {} ft/s (Bingman 1967, *Water Impact Loads on Structures*, \
          Section V): the rigid-body-type peak of drops 4-6 averaged **{} g** (single drops \
          {}-{} g), estimated at {}-{} ms after contact (`bingman_section_v_peaks.csv`, row \
          `rigid`); Bingman's rigid theory {} g (Table VIII). Here rigid-vk {:.2} g, rigid-wagner \
@@ -401,7 +401,7 @@ fn challa(out: &mut String) {
     .unwrap();
     writeln!(
         out,
-        "**Geometry assumed**, from every dimension the seed gives (its Fig. 1 is not in the text): \
+        "**Geometry assumed**, from every dimension the paper gives (its Fig. 1 is not in the text): \
          base diameter 338.5 mm (stated as a diameter twice; Table 4 and the discussion say \
          radius, but a 5 mm FRP skin at 1764.5 kg/m^3 over a 338.5 mm-radius body weighs about \
          7.4 kg and over the 338.5 mm-diameter body about 2.7 kg: the 2.03 kg fits the diameter); \
@@ -418,7 +418,7 @@ fn challa(out: &mut String) {
     let (mut e1, mut e2, mut n) = (0.0, 0.0, 0.0);
     let mut ratios = Vec::new();
     for (mass, name) in validation::CHALLA_TABLES {
-        let path = validation::shared_data_path(name);
+        let path = validation::published_data_path(name);
         let csv = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
         for row in validation::challa_table(mass, &csv) {
             let d = validation::challa_drop(row);
