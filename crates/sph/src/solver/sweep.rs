@@ -1,0 +1,402 @@
+//! The pair sweeps: the water-water pairs over bands of rows, each pair once, the boundary
+//! terms gathered per particle, and the extrapolated pressure of the wall and body particles.
+
+use super::CHUNK;
+use super::state::{BoundarySet, View};
+use crate::eos::EosEval;
+use crate::grid::{Grid, REACH, Stencil};
+use crate::kernel::KernelFn;
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// Water-water pair sums of one particle, accumulated from both ends of each pair.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct PairSums {
+    pub(super) ax: f64,
+    pub(super) az: f64,
+    pub(super) div: f64,
+    pub(super) diff: f64,
+    pub(super) sw: f64,
+    pub(super) hoop: f64,
+}
+
+/// The constants of the pair terms, derived once at set-up.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Consts {
+    pub(super) h: f64,
+    pub(super) support2: f64,
+    pub(super) eta2: f64,
+    pub(super) alpha_c0: f64,
+    pub(super) beta: f64,
+    /// 2 delta h c0.
+    pub(super) diffusion: f64,
+    /// rho0 g / c0^2: the hydrostatic density gradient per metre of height.
+    pub(super) kh: f64,
+    pub(super) g: f64,
+    pub(super) axisym: bool,
+    /// dx/20: keeps 1/r (plane mass mu/r, hoop term v_r r/(r^2 + r_min^2)) finite for a
+    /// particle on the axis without touching any other.
+    pub(super) r_min: f64,
+}
+
+/// The sums of one water particle over a gather: its rates, its share of the load on the
+/// body, and its largest artificial-viscosity mu (for the time step).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Acc {
+    pub(super) ax: f64,
+    pub(super) az: f64,
+    pub(super) div: f64,
+    pub(super) diff: f64,
+    pub(super) fx: f64,
+    pub(super) fz: f64,
+    pub(super) tau: f64,
+    pub(super) mu_max: f64,
+    pub(super) sw: f64,
+    pub(super) hoop: f64,
+}
+
+/// One chunk's share of the load on the body and of the largest mu, kept per chunk so that
+/// they are reduced in chunk order.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Partial {
+    pub(super) fx: f64,
+    pub(super) fz: f64,
+    pub(super) tau: f64,
+    pub(super) mu_max: f64,
+}
+
+/// The particle `i` of a sweep.
+#[derive(Clone, Copy)]
+pub(super) struct Probe {
+    pub(super) x: f64,
+    pub(super) z: f64,
+    pub(super) vx: f64,
+    pub(super) vz: f64,
+    pub(super) rho: f64,
+    pub(super) pr: f64,
+    /// Mass the body's reaction is weighted with: m_i (planar) or 2 pi mu_i (ring).
+    pub(super) big_m: f64,
+}
+
+/// Sum the pair terms of particle `pi` over the neighbours of one set (axis ghosts, walls,
+/// body; the water-water pairs go through [`band_sweep`]).
+///
+/// Each range is re-sliced from every array first, so the inner loop indexes slices of one
+/// known length and carries no bounds checks.
+#[inline(always)]
+fn sweep<K: KernelFn, const DIFFUSE: bool, const REACT: bool>(
+    k: &K,
+    c: &Consts,
+    pi: &Probe,
+    v: &View,
+    ranges: [Range<usize>; 2 * REACH + 1],
+    centre: [f64; 2],
+    acc: &mut Acc,
+) {
+    for r in ranges {
+        let n = r.len();
+        let (x, z) = (&v.x[r.clone()], &v.z[r.clone()]);
+        let (vx, vz) = (&v.vx[r.clone()], &v.vz[r.clone()]);
+        let (rho, pr) = (&v.rho[r.clone()], &v.pr[r.clone()]);
+        let (m, vol) = (&v.m[r.clone()], &v.vol[r]);
+        let (x, z, vx, vz) = (&x[..n], &z[..n], &vx[..n], &vz[..n]);
+        let (rho, pr, m, vol) = (&rho[..n], &pr[..n], &m[..n], &vol[..n]);
+        for j in 0..n {
+            let dx = pi.x - x[j];
+            let dz = pi.z - z[j];
+            let r2 = dx * dx + dz * dz;
+            // The particle itself needs no test: its separation is zero, and so is every term.
+            if r2 >= c.support2 {
+                continue;
+            }
+            let fw = k.grad_factor(r2.sqrt());
+            let vr = (pi.vx - vx[j]) * dx + (pi.vz - vz[j]) * dz;
+            // Artificial viscosity on approaching pairs only (vr < 0), without a branch (the
+            // sign of vr is a coin toss for the predictor) and with one division:
+            // d = 1 / ((r^2 + eta^2)(rho_i + rho_j)), mu = h vr (rho_i + rho_j) d,
+            // Pi = 2 (beta mu - alpha c0) h vr d.
+            let vneg = vr.min(0.0);
+            let rho_sum = pi.rho + rho[j];
+            let d = 1.0 / ((r2 + c.eta2) * rho_sum);
+            let mu = c.h * vneg * rho_sum * d;
+            let pij = pi.pr + pr[j] + 2.0 * (c.beta * mu - c.alpha_c0) * c.h * vneg * d;
+            acc.mu_max = acc.mu_max.max(-mu);
+            let s = m[j] * pij * fw;
+            acc.ax -= s * dx;
+            acc.az -= s * dz;
+            acc.div += vol[j] * vr * fw;
+            if DIFFUSE {
+                acc.diff += vol[j] * (rho[j] - pi.rho - c.kh * dz) * fw;
+            }
+            if c.axisym {
+                let w = vol[j] * k.w(r2.sqrt());
+                acc.sw += w;
+                if DIFFUSE {
+                    acc.hoop += w * vx[j] * x[j] / (x[j] * x[j] + c.r_min * c.r_min);
+                }
+            }
+            if REACT {
+                let fx = pi.big_m * s * dx;
+                let fz = pi.big_m * s * dz;
+                acc.fx += fx;
+                acc.fz += fz;
+                acc.tau += (x[j] - centre[0]) * fz - (z[j] - centre[1]) * fx;
+            }
+        }
+    }
+}
+
+/// The neighbour sets a water particle gathers its boundary terms from, once the water-water
+/// sweep has given it its pair sums.
+#[derive(Clone, Copy)]
+pub(super) struct Boundaries<'a> {
+    /// Mirror images of the water near the axis (none in a planar scene).
+    pub(super) ghosts: View<'a>,
+    pub(super) walls: View<'a>,
+    pub(super) body: View<'a>,
+    /// The body's centre of mass, which its torque is taken about, m.
+    pub(super) centre: [f64; 2],
+    /// Kernel support 2h: only water this close to the axis has ghost neighbours, m.
+    pub(super) support: f64,
+}
+
+/// Add the terms of one water particle with the axis ghosts, the walls and the body to the
+/// water-water sums already in `acc`.
+#[inline]
+pub(super) fn boundary_terms<K: KernelFn>(
+    k: &K,
+    c: &Consts,
+    grid: &Grid,
+    b: &Boundaries,
+    pi: &Probe,
+    acc: &mut Acc,
+) {
+    let st = grid.stencil(pi.x, pi.z);
+    if c.axisym && pi.x < b.support {
+        sweep::<K, true, false>(
+            k,
+            c,
+            pi,
+            &b.ghosts,
+            b.ghosts.cells.ranges(&st),
+            b.centre,
+            acc,
+        );
+    }
+    // A wall pushes but never pulls: with the fluid's own tension in the pair term a particle
+    // under suction (behind a decelerating body, near the axis) is drawn into the wall and
+    // through it.
+    let pw = Probe {
+        pr: pi.pr.max(0.0),
+        ..*pi
+    };
+    sweep::<K, false, false>(
+        k,
+        c,
+        &pw,
+        &b.walls,
+        b.walls.cells.ranges(&st),
+        b.centre,
+        acc,
+    );
+    sweep::<K, false, true>(k, c, &pw, &b.body, b.body.cells.ranges(&st), b.centre, acc);
+}
+
+/// The water-water pair terms of the particles of one band of rows, each pair once, added to
+/// both ends (Newton's third law: half the pair arithmetic of a gather). `acc` holds the
+/// particles from index `offset` on, as far as the band's partners reach (REACH rows above it).
+/// Returns the largest artificial-viscosity mu of the band.
+fn band_sweep<K: KernelFn, const AXI: bool>(
+    k: &K,
+    c: &Consts,
+    grid: &Grid,
+    v: &View,
+    rows: (usize, usize),
+    acc: &mut [PairSums],
+    offset: usize,
+) -> f64 {
+    let cells = v.cells;
+    let (lo, hi) = (cells.row_start(grid, rows.0), cells.row_start(grid, rows.1));
+    let r_min2 = c.r_min * c.r_min;
+    let mut mu_max = 0.0f64;
+    for i in lo..hi {
+        let (xi, zi, vxi, vzi) = (v.x[i], v.z[i], v.vx[i], v.vz[i]);
+        let (rhoi, pri, mi, voli) = (v.rho[i], v.pr[i], v.m[i], v.vol[i]);
+        let ui = if AXI {
+            vxi * xi / (xi * xi + r_min2)
+        } else {
+            0.0
+        };
+        let mut s = PairSums::default();
+        if AXI {
+            // The kernel average of the hoop term includes the particle itself (its weight is
+            // the largest); the gradient terms of the pair with itself vanish.
+            let w0 = voli * k.w(0.0);
+            s.sw = w0;
+            s.hoop = w0 * ui;
+        }
+        for r in cells.forward(grid, i, xi, zi) {
+            let (start, n) = (r.start, r.len());
+            let (x, z) = (&v.x[start..start + n], &v.z[start..start + n]);
+            let (vx, vz) = (&v.vx[start..start + n], &v.vz[start..start + n]);
+            let (rho, pr) = (&v.rho[start..start + n], &v.pr[start..start + n]);
+            let (m, vol) = (&v.m[start..start + n], &v.vol[start..start + n]);
+            let out = &mut acc[start - offset..start - offset + n];
+            for q in 0..n {
+                let dx = xi - x[q];
+                let dz = zi - z[q];
+                let r2 = dx * dx + dz * dz;
+                if r2 >= c.support2 {
+                    continue;
+                }
+                let rr = r2.sqrt();
+                let fw = k.grad_factor(rr);
+                let vr = (vxi - vx[q]) * dx + (vzi - vz[q]) * dz;
+                // Monaghan viscosity without a branch and with one division (see `sweep`).
+                let vneg = vr.min(0.0);
+                let rho_sum = rhoi + rho[q];
+                let d = 1.0 / ((r2 + c.eta2) * rho_sum);
+                let mu = c.h * vneg * rho_sum * d;
+                let pij = pri + pr[q] + 2.0 * (c.beta * mu - c.alpha_c0) * c.h * vneg * d;
+                mu_max = mu_max.max(-mu);
+                let g = pij * fw;
+                let (gx, gz) = (g * dx, g * dz);
+                let t = &mut out[q];
+                s.ax -= m[q] * gx;
+                s.az -= m[q] * gz;
+                t.ax += mi * gx;
+                t.az += mi * gz;
+                let vrf = vr * fw;
+                s.div += vol[q] * vrf;
+                t.div += voli * vrf;
+                let dd = (rho[q] - rhoi - c.kh * dz) * fw;
+                s.diff += vol[q] * dd;
+                t.diff -= voli * dd;
+                if AXI {
+                    let w = k.w(rr);
+                    let uj = vx[q] * x[q] / (x[q] * x[q] + r_min2);
+                    s.sw += vol[q] * w;
+                    t.sw += voli * w;
+                    s.hoop += vol[q] * w * uj;
+                    t.hoop += voli * w * ui;
+                }
+            }
+        }
+        let t = &mut acc[i - offset];
+        t.ax += s.ax;
+        t.az += s.az;
+        t.div += s.div;
+        t.diff += s.diff;
+        t.sw += s.sw;
+        t.hoop += s.hoop;
+    }
+    mu_max
+}
+
+/// `band_sweep` over bands of one parity in parallel: the bands are split in halves, and the
+/// accumulator slice with them at the first particle of the right half's first band, which no
+/// band on the left reaches (same-parity bands are a whole band apart, at least REACH rows).
+pub(super) fn bands_par<K: KernelFn, const AXI: bool>(
+    k: &K,
+    c: &Consts,
+    grid: &Grid,
+    v: &View,
+    bands: &[(usize, usize)],
+    acc: &mut [PairSums],
+    offset: usize,
+) -> f64 {
+    match bands.len() {
+        0 => 0.0,
+        1 => band_sweep::<K, AXI>(k, c, grid, v, bands[0], acc, offset),
+        n => {
+            let mid = n / 2;
+            let split = v.cells.row_start(grid, bands[mid].0) - offset;
+            let (left, right) = acc.split_at_mut(split);
+            let (a, b) = rayon::join(
+                || bands_par::<K, AXI>(k, c, grid, v, &bands[..mid], left, offset),
+                || bands_par::<K, AXI>(k, c, grid, v, &bands[mid..], right, offset + split),
+            );
+            a.max(b)
+        }
+    }
+}
+
+/// Extrapolated wall pressure sums of one boundary particle over one fluid set:
+/// (sum W, sum W p, sum W rho dx, sum W rho dz, sum V W).
+#[inline(always)]
+fn wall_sums<K: KernelFn>(
+    k: &K,
+    c: &Consts,
+    x: f64,
+    z: f64,
+    v: &View,
+    st: &Stencil,
+    s: &mut [f64; 5],
+) {
+    for r in v.cells.ranges(st) {
+        for j in r {
+            let dx = x - v.x[j];
+            let dz = z - v.z[j];
+            let r2 = dx * dx + dz * dz;
+            if r2 >= c.support2 {
+                continue;
+            }
+            let w0 = k.w(r2.sqrt());
+            let w = v.vol[j] * w0;
+            let rw = v.rho[j] * w;
+            s[0] += w;
+            s[1] += w * v.p[j];
+            s[2] += rw * dx;
+            s[3] += rw * dz;
+            s[4] += w;
+        }
+    }
+}
+
+/// Extrapolate the pressure of every particle of a boundary set from the water around it.
+pub(super) fn wall_pass<K: KernelFn>(
+    k: &K,
+    c: &Consts,
+    eos: &EosEval,
+    grid: &Grid,
+    set: &mut BoundarySet,
+    fv: View,
+    gv: View,
+) {
+    let n = set.a.len();
+    if n == 0 {
+        return;
+    }
+    let a = &mut set.a;
+    let (x, z, wall_ax, wall_az) = (&a.x, &a.z, &set.ax, &set.az);
+    let dx2 = a.vol[0];
+    a.p.par_chunks_mut(CHUNK)
+        .zip(a.rho.par_chunks_mut(CHUNK))
+        .zip(a.pr.par_chunks_mut(CHUNK))
+        .zip(a.m.par_chunks_mut(CHUNK))
+        .zip(set.wet.par_chunks_mut(CHUNK))
+        .enumerate()
+        .for_each(|(ci, ((((p, rho), pr), m), wet))| {
+            let base = ci * CHUNK;
+            for o in 0..p.len() {
+                let i = base + o;
+                let mut s = [0.0; 5];
+                let st = grid.stencil(x[i], z[i]);
+                wall_sums(k, c, x[i], z[i], &fv, &st, &mut s);
+                if c.axisym && x[i] < c.support2.sqrt() {
+                    wall_sums(k, c, x[i], z[i], &gv, &st, &mut s);
+                }
+                let pw = if s[0] > 0.0 {
+                    ((s[1] - wall_ax[i] * s[2] + (-c.g - wall_az[i]) * s[3]) / s[0]).max(0.0)
+                } else {
+                    0.0
+                };
+                let r = eos.density(pw);
+                p[o] = pw;
+                rho[o] = r;
+                pr[o] = pw / (r * r);
+                m[o] = r * dx2;
+                wet[o] = s[4];
+            }
+        });
+}
