@@ -2,7 +2,7 @@
 //! eq. 2.16) and, for scale, the general quadrature path (`rigid-wagner` on a cone).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use splash_models::{Body, Case, model_by_name};
+use splash_models::{Body, Case, Model, Rigid};
 use std::hint::black_box;
 
 fn cases(body: Body, n: usize) -> Vec<Case> {
@@ -19,14 +19,21 @@ fn cases(body: Body, n: usize) -> Vec<Case> {
 fn rigid(c: &mut Criterion) {
     let mut g = c.benchmark_group("rigid");
     let runs = [
-        ("rigid-vk/sphere", Body::Sphere { radius_m: 0.6096 }, 10_000),
+        (
+            "rigid-vk/sphere",
+            Rigid::VON_KARMAN,
+            Body::Sphere { radius_m: 0.6096 },
+            10_000,
+        ),
         (
             "rigid-wagner/sphere",
+            Rigid::WAGNER,
             Body::Sphere { radius_m: 0.6096 },
             10_000,
         ),
         (
             "rigid-vk/cone",
+            Rigid::VON_KARMAN,
             Body::Cone {
                 deadrise_rad: 0.35,
                 nose_radius_m: 0.0,
@@ -36,6 +43,7 @@ fn rigid(c: &mut Criterion) {
         ),
         (
             "rigid-vk/capsule-pitched",
+            Rigid::VON_KARMAN,
             Body::Capsule {
                 radius_m: 3.2,
                 base_radius_m: 1.07,
@@ -43,8 +51,8 @@ fn rigid(c: &mut Criterion) {
             200,
         ),
     ];
-    for (name, body, n) in runs {
-        let model = model_by_name(name.split('/').next().unwrap()).unwrap();
+    for (name, model, body, n) in runs {
+        assert_eq!(model.name(), name.split('/').next().unwrap());
         let mut cases = cases(body, n);
         if name.ends_with("pitched") {
             cases.iter_mut().for_each(|c| c.pitch_deg = 10.0);

@@ -2,15 +2,15 @@
 //! (R = 24 in, E = 10.5e6 psi, h 0.032-0.080 in, 15-60 lb, 5-30 ft/s).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use splash_models::model_by_name;
 use splash_models::shell::cases::drop_test_shells;
+use splash_models::{Model, Shell};
 use std::hint::black_box;
 
 fn shell(c: &mut Criterion) {
     let mut g = c.benchmark_group("shell");
     let cases = drop_test_shells(240);
-    for name in ["shell-2dof", "shell-2dof-wet"] {
-        let model = model_by_name(name).unwrap();
+    for model in [Shell::CENTRE_OF_GRAVITY, Shell::LOWER_SURFACE] {
+        let name = model.name();
         assert!(
             cases.iter().all(|c| model.run(c).is_ok()),
             "{name}: every case must run"

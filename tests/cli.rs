@@ -167,13 +167,16 @@ weight = { levels = ["15 lb", "30 lb", "60 lb"] }
         3,
         "one row per weight: velocity is what is searched"
     );
-    let vk = splash_models::model_by_name("rigid-vk").unwrap();
+    let vk = splash_models::Rigid::VON_KARMAN;
     for i in 0..3 {
         assert_eq!(status[i], "ok");
         let mut case =
             splash_models::Case::new(splash_models::Body::Sphere { radius_m: 0.6096 }, 6.0);
         case.mass_kg = Some(mass[i]);
-        let p = vk.run(&case).unwrap().peak_g.unwrap();
+        let p: f64 = splash_models::Model::run(&vk, &case)
+            .unwrap()
+            .peak_g
+            .unwrap();
         let exact = 6.0 * (15.0 / p).sqrt();
         assert!(
             (vmax[i] / exact - 1.0).abs() < 1e-3,

@@ -7,7 +7,7 @@
 //!   intervals.
 
 use splash_models::analytic::Ishigami;
-use splash_models::{Body, Case, model_by_name};
+use splash_models::{Body, Case, Model, Rigid, SolverSettings, Theory};
 use splash_output::{Column, read_columns};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -83,20 +83,16 @@ fn exceedance_of_a_rigid_sphere_under_normal_velocity_matches_the_closed_form() 
     // (2 s) holds the peak at every velocity (it comes at a depth independent of V0).
     let mut case = Case::new(Body::Sphere { radius_m: 0.6 }, 1.0);
     case.mass_kg = Some(150.0);
-    case.solver.t_end_s = 2.0;
-    let unit = model_by_name("rigid-vk")
-        .unwrap()
-        .run(&case)
-        .unwrap()
-        .peak_g
-        .unwrap();
+    let vk = Rigid::new(
+        Theory::VonKarman,
+        SolverSettings {
+            t_end_s: 2.0,
+            ..SolverSettings::DEFAULT
+        },
+    );
+    let unit = vk.run(&case).unwrap().peak_g.unwrap();
     case.velocity_m_s = 7.0;
-    let at7 = model_by_name("rigid-vk")
-        .unwrap()
-        .run(&case)
-        .unwrap()
-        .peak_g
-        .unwrap();
+    let at7 = vk.run(&case).unwrap().peak_g.unwrap();
     assert!(
         (at7 / (49.0 * unit) - 1.0).abs() < 1e-9,
         "peak_g is proportional to V0^2"

@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result};
 use rayon::prelude::*;
-use splash_models::Case;
+use splash_core::{Case, Input};
 use splash_output::{Column, write_table};
 use splash_plot::{Line, axis_label};
 use splash_runner::envelope::{EnvelopeResult, EnvelopeSearch, EnvelopeStatus, max_safe_velocity};
@@ -11,15 +11,13 @@ use splash_study::Study;
 use std::collections::HashSet;
 use std::path::Path;
 
-/// An input column, read from a case with `Case::column_value`.
-type InputColumn = &'static str;
-
-/// The inputs other than velocity, as columns: design variables then varied properties.
-fn other_inputs(study: &Study) -> Vec<InputColumn> {
-    Case::DESIGN_COLUMNS[1..]
-        .iter()
-        .copied()
-        .chain(study.varied_properties().iter().map(|p| p.column_name()))
+/// The input columns other than velocity, in the runs table's order: the design variables,
+/// then the varied properties.
+fn other_inputs(study: &Study) -> Vec<Input> {
+    study
+        .columns()
+        .into_iter()
+        .filter(|&i| i != Input::Velocity)
         .collect()
 }
 
@@ -41,7 +39,7 @@ pub fn run(
             seen.insert(
                 inputs
                     .iter()
-                    .map(|name| c.column_value(name).map_or(u64::MAX, f64::to_bits))
+                    .map(|&input| c.get(input).map_or(u64::MAX, f64::to_bits))
                     .collect::<Vec<_>>(),
             )
         })
@@ -86,14 +84,10 @@ pub fn run(
             Column::Text(results.iter().map(|r| r.message.clone()).collect()),
         ),
     ];
-    for name in &inputs {
+    for input in &inputs {
         columns.push((
-            name,
-            Column::F64(
-                jobs.iter()
-                    .map(|&(c, _)| combos[c].1.column_value(name))
-                    .collect(),
-            ),
+            input.column(),
+            Column::F64(jobs.iter().map(|&(c, _)| combos[c].1.get(*input)).collect()),
         ));
     }
     columns.push((
@@ -156,7 +150,7 @@ pub fn run(
 /// value of a second varying input, while that stays readable).
 fn draw(
     study: &Study,
-    inputs: &[InputColumn],
+    inputs: &[Input],
     combos: &[(u64, Case)],
     jobs: &[(usize, usize)],
     results: &[EnvelopeResult],
@@ -167,7 +161,7 @@ fn draw(
         .filter(|&k| {
             let mut v = combos
                 .iter()
-                .map(|(_, c)| c.column_value(inputs[k]).map(f64::to_bits));
+                .map(|(_, c)| c.get(inputs[k]).map(f64::to_bits));
             let first = v.next().flatten();
             v.any(|x| x != first)
         })
@@ -175,10 +169,10 @@ fn draw(
     let x_of = |c: &Case| {
         varying
             .first()
-            .and_then(|&k| c.column_value(inputs[k]))
+            .and_then(|&k| c.get(inputs[k]))
             .unwrap_or(0.0)
     };
-    let group_of = |c: &Case| varying.get(1).and_then(|&k| c.column_value(inputs[k]));
+    let group_of = |c: &Case| varying.get(1).and_then(|&k| c.get(inputs[k]));
     let groups: Vec<Option<u64>> = {
         let mut g: Vec<Option<u64>> = combos
             .iter()
@@ -213,7 +207,7 @@ fn draw(
             let label = match (split, g) {
                 (true, Some(bits)) => format!(
                     "{model}, {} = {:.4}",
-                    axis_label(inputs[varying[1]]),
+                    axis_label(inputs[varying[1]].column()),
                     f64::from_bits(bits)
                 ),
                 _ => model.clone(),
@@ -228,7 +222,7 @@ fn draw(
     let x_label = varying
         .first()
         .map_or("(no other input varies)".to_string(), |&k| {
-            axis_label(inputs[k])
+            axis_label(inputs[k].column())
         });
     let out = dir.join("envelope.png");
     let top = results

@@ -4,9 +4,8 @@
 //! is a look at one case, never stored for a whole study.
 
 use anyhow::{Context, Result, bail};
-use splash_models::Sample;
+use splash_core::Sample;
 use splash_plot::{Line, Panel, panels};
-use splash_runner::model_by_name;
 use splash_study::Study;
 use std::path::{Path, PathBuf};
 
@@ -25,16 +24,16 @@ pub fn history(
         bail!("--point {point}: the design has points 0 to {}", n - 1);
     }
     let name = model.unwrap_or(&study.models()[0]);
-    if !study.models().iter().any(|m| m == name) {
+    let Some(index) = study.models().iter().position(|m| m == name) else {
         bail!(
             "--model {name}: not a model of this study (its models: {})",
             study.models().join(", ")
         );
-    }
+    };
     if !(2..=1_000_000).contains(&samples) {
         bail!("--samples {samples}: between 2 and 1000000");
     }
-    let m = model_by_name(name).expect("validated model name");
+    let m = &study.built_models()[index];
     let case = study.point(point);
     let Some(h) = m
         .history(&case, samples)

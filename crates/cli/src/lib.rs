@@ -5,12 +5,11 @@
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
-use splash_models::Model;
+use splash_core::Model;
+use splash_core::{Status, Tally};
 use splash_output::{
     Bootstrap, SOBOL_FILE, Shard, SobolLayout, SummaryOptions, write_sobol, write_summary,
 };
-use splash_runner::model_by_name;
-use splash_runner::{Status, Tally};
 use splash_study::Study;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -385,13 +384,9 @@ fn load(path: &Path) -> Result<Study> {
     Study::from_path(path).with_context(|| format!("{}", path.display()))
 }
 
-fn models_of(study: &Study) -> Vec<&'static dyn Model> {
-    // The study validated every name against the registry.
-    study
-        .models()
-        .iter()
-        .map(|m| model_by_name(m).expect("validated model name"))
-        .collect()
+/// The study's models, built with its settings, as the runner takes them.
+fn models_of(study: &Study) -> Vec<&dyn Model> {
+    study.built_models().iter().map(|m| &**m).collect()
 }
 
 fn check(study: &Study) {
@@ -403,7 +398,7 @@ fn check(study: &Study) {
     let varied: Vec<_> = study
         .varied_properties()
         .iter()
-        .map(|p| p.column_name())
+        .map(|p| p.column())
         .collect();
     if !varied.is_empty() {
         println!("  varied     {}", varied.join(", "));

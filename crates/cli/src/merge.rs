@@ -149,7 +149,7 @@ pub fn merge(dir: &Path) -> Result<i32> {
     let runs = 0..manifest.runs();
     let tally = pieces
         .iter()
-        .fold(splash_runner::Tally::default(), |a, p| a.merged(&p.tally));
+        .fold(splash_core::Tally::default(), |a, p| a.merged(&p.tally));
     let extra = vec![("splash.shards".to_string(), manifest.shards.to_string())];
     let metadata = t.metadata(&pieces, &runs, &tally, &extra);
     let table = concat_pieces(&pieces, dir, RUNS_FILE, &t.layout, metadata.clone())

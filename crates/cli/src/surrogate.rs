@@ -5,8 +5,8 @@
 //! in the model.
 
 use anyhow::{Context, Result, bail, ensure};
+use splash_core::{ColumnKind, Input, Output};
 use splash_models::surrogate::{CORRECTED, TrainingSet, fit};
-use splash_models::{Case, Property};
 use splash_output::{Column, read_columns, read_metadata};
 use splash_study::Study;
 use splash_study::surrogate_file;
@@ -59,15 +59,10 @@ pub fn fit_file(
     };
     let template = study.point(0);
 
+    let columns = study.columns();
     let mut names: Vec<&str> = vec!["point_id", "model", "status"];
-    names.extend(Case::DESIGN_COLUMNS);
-    let varied: Vec<&str> = study
-        .varied_properties()
-        .iter()
-        .map(|p| p.column_name())
-        .collect();
-    names.extend(&varied);
-    names.extend(CORRECTED);
+    names.extend(columns.iter().map(|i| i.column()));
+    names.extend(CORRECTED.map(Output::column));
     let cols = read_columns(runs, &names).with_context(|| format!("reading {}", runs.display()))?;
     let col = |name: &str| &cols[names.iter().position(|n| *n == name).expect("asked for")];
     let (Column::U64(point), Column::Text(model), Column::Text(status)) =
@@ -96,34 +91,37 @@ pub fn fit_file(
     pairs.sort_unstable();
     let ok = |i: usize| status[i].as_deref() == Some("ok");
 
-    // Inputs: every design column and varied property that has a value, then every fixed
-    // property of the training body (constant: the surrogate refuses a case that differs).
+    // Inputs: every input column that has a value, then every fixed property of the
+    // training body (constant: the surrogate refuses a case that differs).
     let mut inputs: Vec<(String, Vec<f64>)> = Vec::new();
-    for &name in Case::DESIGN_COLUMNS.iter().chain(&varied) {
-        if let Column::F64(v) = col(name) {
+    for input in &columns {
+        if let Column::F64(v) = col(input.column()) {
             let values: Vec<Option<f64>> = pairs.iter().map(|&(_, t, _)| v[t]).collect();
             if values.iter().all(Option::is_some) {
-                inputs.push((name.to_string(), values.into_iter().flatten().collect()));
+                inputs.push((
+                    input.column().to_string(),
+                    values.into_iter().flatten().collect(),
+                ));
             }
         }
     }
-    for p in Property::ALL {
-        let name = p.column_name();
-        if !varied.contains(&name)
-            && let Some(v) = template.property(p)
+    for input in Input::ALL {
+        if input.spec().column_kind == ColumnKind::WhenVaried
+            && !columns.contains(&input)
+            && let Some(v) = template.get(input)
         {
-            inputs.push((name.to_string(), vec![v; pairs.len()]));
+            inputs.push((input.column().to_string(), vec![v; pairs.len()]));
         }
     }
     let outputs = CORRECTED
         .iter()
         .map(|&o| {
-            let Column::F64(v) = col(o) else {
+            let Column::F64(v) = col(o.column()) else {
                 unreachable!("outputs are Float64")
             };
             let pick = |i: usize| if ok(i) { v[i] } else { None };
             (
-                o.to_string(),
+                o,
                 pairs.iter().map(|&(_, t, _)| pick(t)).collect(),
                 pairs.iter().map(|&(_, _, b)| pick(b)).collect(),
             )

@@ -10,13 +10,14 @@
 //! thrown away unless the user says which.
 
 use anyhow::{Context, Result};
-use splash_models::Model;
+use splash_core::Model;
+use splash_core::Tally;
 use splash_output::{
     MANIFEST_FILE, Manifest, PartsDir, Piece, PieceSpec, RUNS_FILE, RunsLayout, SHARD_KEY,
     SHARDS_DIR, STATUS_COUNTS_KEY, STUDY_HASH_KEY, Scan, Shard, SweepError, check_piece,
     concat_pieces, format_status_counts, part_ranges, part_runs, range_metadata,
 };
-use splash_runner::{Plan, Tally};
+use splash_runner::Plan;
 use splash_study::Study;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -96,7 +97,7 @@ pub fn exit_code_of(e: &anyhow::Error) -> i32 {
 /// The study's models, its layout and its hash: what every table of it is checked against.
 pub(crate) struct StudyTables<'a> {
     pub study: &'a Study,
-    pub models: Vec<&'static dyn Model>,
+    pub models: Vec<&'a dyn Model>,
     pub layout: RunsLayout,
     pub hash: String,
 }
@@ -108,7 +109,7 @@ impl<'a> StudyTables<'a> {
             models: crate::models_of(study),
             layout: RunsLayout {
                 models: study.models().to_vec(),
-                properties: study.varied_properties().to_vec(),
+                inputs: study.columns(),
             },
             hash: study_hash(study)?,
         })
@@ -289,6 +290,7 @@ fn compute_table(
         models: &t.models,
         n_points: t.study.n_points(),
         point: |i| t.study.point(i),
+        columns: &t.layout.inputs,
     };
     let (writer, _) = pool
         .install(|| {

@@ -10,8 +10,8 @@
 //! the run it ends in (each batch doubles the study, so the batches sum to less than it).
 
 use anyhow::{Context, Result, bail, ensure};
-use splash_models::Model;
-use splash_runner::{Plan, Row, RowSink, Status, model_by_name, run_ranges};
+use splash_core::{Row, RowSink, Status};
+use splash_runner::{Plan, run_ranges};
 use splash_stats::wilson_interval;
 use splash_study::Study;
 
@@ -103,11 +103,7 @@ pub fn grow(
         target.max_points,
         study.n_points()
     );
-    let models: Vec<&'static dyn Model> = study
-        .models()
-        .iter()
-        .map(|m| model_by_name(m).expect("validated model name"))
-        .collect();
+    let models = crate::models_of(study);
     let nm = models.len() as u64;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = threads {
@@ -127,6 +123,8 @@ pub fn grow(
             models: &models,
             n_points: points,
             point: |i| current.point(i),
+            // The counter reads the outputs only.
+            columns: &[],
         };
         let new = done_points * nm..points * nm;
         let (c, _) = pool

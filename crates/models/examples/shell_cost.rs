@@ -5,15 +5,15 @@
 //!
 //! `cargo run --release -p splash-models --example shell_cost [rtol ...]`
 
-use splash_models::Case;
 use splash_models::shell::cases::drop_test_shells;
 use splash_models::shell::{Formulation, ShellProblem};
+use splash_models::{Case, Model, Shell, ShellOptions, SolverSettings};
 
 fn main() {
     if std::env::args().nth(1).as_deref() == Some("--time") {
         // Best of 7 passes over the cases at the default tolerance, one thread.
         let cases = drop_test_shells(240);
-        let model = splash_models::model_by_name("shell-2dof").unwrap();
+        let model = Shell::CENTRE_OF_GRAVITY;
         let mut best = f64::INFINITY;
         for _ in 0..7 {
             let t = std::time::Instant::now();
@@ -41,9 +41,14 @@ fn main() {
     };
     for formulation in [Formulation::CentreOfGravity, Formulation::LowerSurface] {
         let solve = |c: &Case, rtol: f64| {
-            let mut c = c.clone();
-            c.solver.ode_rtol = rtol;
-            ShellProblem::new(&c, formulation).unwrap().solve().unwrap()
+            let solver = SolverSettings {
+                ode_rtol: rtol,
+                ..SolverSettings::DEFAULT
+            };
+            ShellProblem::new(c, formulation, &solver, &ShellOptions::DEFAULT)
+                .unwrap()
+                .solve()
+                .unwrap()
         };
         let cases = drop_test_shells(240);
         let reference: Vec<_> = cases.iter().map(|c| solve(c, 1e-13).record).collect();

@@ -308,7 +308,7 @@ mod tests {
             "only peak_g is set"
         );
         let err = m.run(&case(&[(0, 1.0), (2, 3.0)])).unwrap_err();
-        assert_eq!(err.status(), "invalid");
+        assert_eq!(err.status(), splash_core::Status::Invalid);
         assert!(err.to_string().contains("x2"), "{err}");
         let err = m
             .run(&case(&[(0, 1.0), (1, f64::NAN), (2, 3.0)]))
@@ -386,20 +386,15 @@ mod tests {
     }
 
     #[test]
-    fn registered_under_their_names() {
-        for name in ["ishigami", "sobol-g"] {
-            assert!(crate::MODEL_NAMES.contains(&name));
-            assert_eq!(crate::model_by_name(name).map(|m| m.name()), Some(name));
-        }
-    }
-
-    #[test]
     fn sobol_g_runs_over_the_set_inputs() {
         let g = SobolG::SALTELLI;
         let r = g.run(&case(&[(0, 0.1), (4, 0.9)])).unwrap();
         let f = (1.6 / 1.0) * ((1.6 + 99.0) / 100.0);
         assert!((r.peak_g.unwrap() - f).abs() < 1e-12);
-        assert_eq!(g.run(&case(&[])).unwrap_err().status(), "invalid");
+        assert_eq!(
+            g.run(&case(&[])).unwrap_err().status(),
+            splash_core::Status::Invalid
+        );
         let err = g.run(&case(&[(0, 0.5), (6, f64::INFINITY)])).unwrap_err();
         assert!(err.to_string().contains("x7"), "{err}");
     }

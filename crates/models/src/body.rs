@@ -5,77 +5,7 @@
 
 use std::sync::Arc;
 
-/// The shapes Splash knows. Lengths in metres, angles in radians.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Body {
-    /// A sphere of radius R (Bingman's model). Pitch changes nothing.
-    Sphere {
-        /// Radius R, m.
-        radius_m: f64,
-    },
-    /// A spherical segment of radius R cut at base radius r_b (the Langley capsule of
-    /// Bingman Fig. 4: R = 10.5 ft, base diameter 7 ft).
-    Capsule {
-        /// Radius R of the spherical bottom, m.
-        radius_m: f64,
-        /// Base radius r_b < R, m.
-        base_radius_m: f64,
-    },
-    /// A cone of deadrise angle beta (angle of the flank above the water plane at zero
-    /// pitch), optionally with a spherical nose tangent to the flank (Challa's object).
-    Cone {
-        /// Deadrise angle beta, rad, in (0, pi/2).
-        deadrise_rad: f64,
-        /// Nose radius, m; 0 for a sharp cone.
-        nose_radius_m: f64,
-        /// Base radius, m, where the flank ends; `None` for an unbounded flank.
-        base_radius_m: Option<f64>,
-    },
-    /// A 2-D wedge of deadrise beta, per unit length, with length L for totals.
-    Wedge {
-        /// Deadrise angle beta, rad, in (0, pi/2).
-        deadrise_rad: f64,
-        /// Length L, m: forces are per unit length times L.
-        length_m: f64,
-    },
-    /// A 2-D circular cylinder entering side-on, per unit length, with length L for totals.
-    Cylinder {
-        /// Radius R, m.
-        radius_m: f64,
-        /// Length L, m.
-        length_m: f64,
-    },
-    /// A body of revolution given by (z, r) points: z the height above the nose along the
-    /// axis, r the radius there, both m; z strictly increasing, r non-decreasing, r linear
-    /// between points.
-    Profile {
-        /// The (z, r) points.
-        points: Arc<[(f64, f64)]>,
-    },
-}
-
-impl Body {
-    /// The name used in study files (`[body] shape = ...`).
-    pub fn shape_name(&self) -> &'static str {
-        match self {
-            Body::Sphere { .. } => "sphere",
-            Body::Capsule { .. } => "capsule",
-            Body::Cone { .. } => "cone",
-            Body::Wedge { .. } => "wedge",
-            Body::Cylinder { .. } => "cylinder",
-            Body::Profile { .. } => "profile",
-        }
-    }
-
-    /// The shape names accepted in study files.
-    pub const SHAPES: [&'static str; 6] =
-        ["sphere", "capsule", "cone", "wedge", "cylinder", "profile"];
-
-    /// True for the 2-D (per unit length) bodies.
-    pub fn is_planar(&self) -> bool {
-        matches!(self, Body::Wedge { .. } | Body::Cylinder { .. })
-    }
-}
+pub use splash_core::Body;
 
 /// The wetted footprint at one depth: the equivalent radius r = sqrt(A/pi) of the footprint
 /// area A (3-D), or the half-width c (2-D), and its rate dr/dy.

@@ -15,46 +15,57 @@
 
 use crate::body::{Body, Footprints};
 use crate::numeric::{self, NumericError};
-use crate::{Case, G0, Model, Record, RigidMethod, RunError, Sample};
+use crate::settings::{RigidMethod, SolverSettings};
+use crate::{Case, G0, Model, Record, RunError, Sample};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// The thesis' g, 32.2 ft/s^2 in m/s^2: Appendix A divides by it (eq. A.4).
 pub const THESIS_G: f64 = 32.2 * 0.3048;
 
-/// von Karman momentum theory, `rigid-vk`.
-pub struct RigidVonKarman;
-/// Wagner's splash-up correction of the wetted radius, `rigid-wagner`.
-pub struct RigidWagner;
+/// A rigid-body model, `rigid-vk` or `rigid-wagner` by its theory, with the study's solver
+/// settings (window, quadrature tolerance, method).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rigid {
+    /// Which wetted radius the momentum theory uses.
+    pub theory: Theory,
+    /// Window, tolerance and method. Default [`SolverSettings::DEFAULT`].
+    pub solver: SolverSettings,
+}
 
-impl Model for RigidVonKarman {
-    fn name(&self) -> &'static str {
-        "rigid-vk"
-    }
-    fn run(&self, case: &Case) -> Result<Record, RunError> {
-        run_rigid(case, Theory::VonKarman)
-    }
-    fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
-        rigid_history(case, Theory::VonKarman, n).map(Some)
+impl Rigid {
+    /// `rigid-vk` with the default settings.
+    pub const VON_KARMAN: Rigid = Rigid::new(Theory::VonKarman, SolverSettings::DEFAULT);
+    /// `rigid-wagner` with the default settings.
+    pub const WAGNER: Rigid = Rigid::new(Theory::Wagner, SolverSettings::DEFAULT);
+
+    /// The model of `theory` with `solver`'s settings.
+    pub const fn new(theory: Theory, solver: SolverSettings) -> Rigid {
+        Rigid { theory, solver }
     }
 }
 
-impl Model for RigidWagner {
+impl Model for Rigid {
     fn name(&self) -> &'static str {
-        "rigid-wagner"
+        self.theory.model_name()
     }
     fn run(&self, case: &Case) -> Result<Record, RunError> {
-        run_rigid(case, Theory::Wagner)
+        run_rigid(case, self.theory, &self.solver)
     }
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
-        rigid_history(case, Theory::Wagner, n).map(Some)
+        rigid_history(case, self.theory, &self.solver, n).map(Some)
     }
 }
 
 /// The converged solution at `n` depths evenly spaced from contact to the window end (the
 /// body moves at nearly V0, so nearly evenly in time too), each with its time from the
 /// quadrature of t(y).
-pub fn rigid_history(case: &Case, theory: Theory, n: usize) -> Result<Vec<Sample>, RunError> {
-    let p = RigidProblem::new(case, theory)?;
+pub fn rigid_history(
+    case: &Case,
+    theory: Theory,
+    solver: &SolverSettings,
+    n: usize,
+) -> Result<Vec<Sample>, RunError> {
+    let p = RigidProblem::new(case, theory, solver)?;
     let y_end = p.depth_at_end().map_err(diverged)?;
     let n = n.max(2);
     let mut t = 0.0;
@@ -88,6 +99,16 @@ pub enum Theory {
     Wagner,
 }
 
+impl Theory {
+    /// The name of the model of this theory, as study files and the `model` column spell it.
+    pub fn model_name(self) -> &'static str {
+        match self {
+            Theory::VonKarman => "rigid-vk",
+            Theory::Wagner => "rigid-wagner",
+        }
+    }
+}
+
 /// A rigid impact reduced to its ingredients: mu(y) = m*(y)/M as k_eff rho r(y)^n / M_eff.
 #[derive(Clone, Debug)]
 pub struct RigidProblem {
@@ -112,8 +133,13 @@ pub struct RigidProblem {
 }
 
 impl RigidProblem {
-    /// Validate a case and reduce it; `Invalid` names the input at fault.
-    pub fn new(case: &Case, theory: Theory) -> Result<RigidProblem, RunError> {
+    /// Validate a case and reduce it, over `solver`'s window; `Invalid` names the input at
+    /// fault.
+    pub fn new(
+        case: &Case,
+        theory: Theory,
+        solver: &SolverSettings,
+    ) -> Result<RigidProblem, RunError> {
         let inv = |m: String| RunError::Invalid(m);
         let v0 = case.velocity_m_s;
         if !(v0.is_finite() && v0 > 0.0) {
@@ -133,7 +159,7 @@ impl RigidProblem {
         if !(rho.is_finite() && rho > 0.0) {
             return Err(inv(format!("water density {rho} kg/m^3 must be positive")));
         }
-        let t_end = case.solver.t_end_s;
+        let t_end = solver.t_end_s;
         let footprints = Footprints::new(&case.body, case.pitch_deg, v0 * t_end).map_err(inv)?;
         let planar = footprints.planar();
         let length = match case.body {
@@ -159,7 +185,7 @@ impl RigidProblem {
             length,
             v0,
             t_end,
-            rtol: case.solver.rtol,
+            rtol: solver.rtol,
         })
     }
 
@@ -427,9 +453,9 @@ fn diverged(e: NumericError) -> RunError {
 }
 
 /// Run a rigid model on a case.
-pub fn run_rigid(case: &Case, theory: Theory) -> Result<Record, RunError> {
-    let p = RigidProblem::new(case, theory)?;
-    if case.solver.rigid_method == RigidMethod::BingmanFd {
+pub fn run_rigid(case: &Case, theory: Theory, solver: &SolverSettings) -> Result<Record, RunError> {
+    let p = RigidProblem::new(case, theory, solver)?;
+    if solver.rigid_method == RigidMethod::BingmanFd {
         return Ok(bingman_fd_record(&p, case));
     }
     if let Body::Sphere { radius_m } = case.body

@@ -18,12 +18,12 @@
 
 use std::sync::Arc;
 
-use crate::{Case, Model, Record, RunError, registry};
+use crate::{Case, Model, Output, Record, RunError};
 
 /// The outputs a surrogate corrects: the ones both the SPH model and a rigid model report as
 /// finite positive numbers (a rigid body's mean pressure is unbounded at contact, so
 /// `peak_pressure_pa` is not among them).
-pub const CORRECTED: [&str; 3] = ["peak_g", "t_peak_s", "peak_force_n"];
+pub const CORRECTED: [Output; 3] = [Output::PeakG, Output::TPeak, Output::PeakForce];
 
 /// One input of the fit: a runs.parquet input column and its training range.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,8 +39,8 @@ pub struct SurrogateInput {
 /// The fitted correction of one output.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Correction {
-    /// The output column, one of `CORRECTED`.
-    pub output: String,
+    /// The output corrected, one of `CORRECTED`.
+    pub output: Output,
     /// Total degree of the polynomial basis (0, 1 or 2).
     pub degree: u8,
     /// Coefficients of the basis, in the order of `basis`.
@@ -114,7 +114,7 @@ pub struct TrainingSet<'a> {
 }
 
 /// (output, target values, base values) of one corrected output over the training runs.
-pub type OutputColumns = (String, Vec<Option<f64>>, Vec<Option<f64>>);
+pub type OutputColumns = (Output, Vec<Option<f64>>, Vec<Option<f64>>);
 
 /// Fit a surrogate of `target` as a correction of `base`.
 pub fn fit(
@@ -160,7 +160,7 @@ pub fn fit(
             .collect();
         if rows.len() < 3 {
             return Err(FitError::TooFewRuns {
-                output: output.clone(),
+                output: output.column().to_string(),
                 n: rows.len(),
             });
         }
@@ -188,7 +188,7 @@ pub fn fit(
                 continue;
             };
             let c = Correction {
-                output: output.clone(),
+                output: *output,
                 degree,
                 coef: ls.coef,
                 loo_rms: ls.loo_rms,
@@ -200,7 +200,7 @@ pub fn fit(
             }
         }
         corrections.push(best.ok_or_else(|| FitError::TooFewRuns {
-            output: output.clone(),
+            output: output.column().to_string(),
             n: rows.len(),
         })?);
     }
@@ -347,7 +347,7 @@ fn least_squares(phi: &[Vec<f64>], y: &[f64]) -> Option<LeastSquares> {
 impl Surrogate {
     /// The correction factor y_target / y_base of each corrected output at `case`, or
     /// `Invalid` naming the input outside the training box.
-    pub fn factors(&self, case: &Case) -> Result<Vec<(&str, f64)>, RunError> {
+    pub fn factors(&self, case: &Case) -> Result<Vec<(Output, f64)>, RunError> {
         if case.body.shape_name() != self.shape {
             return Err(RunError::Invalid(format!(
                 "the surrogate was trained on a {}, not a {}",
@@ -387,7 +387,7 @@ impl Surrogate {
             .map(|c| {
                 let phi = basis(&z, c.degree);
                 let log: f64 = phi.iter().zip(&c.coef).map(|(a, b)| a * b).sum();
-                (c.output.as_str(), log.exp())
+                (c.output, log.exp())
             })
             .collect())
     }
@@ -395,30 +395,41 @@ impl Surrogate {
 
 /// `sph-surrogate`: the base model's record with its corrected outputs multiplied by the
 /// fitted factors; every other output null (they are not the SPH model's).
-pub struct SphSurrogate;
+pub struct Corrected {
+    base: Arc<dyn Model>,
+    fit: Arc<Surrogate>,
+}
 
-impl Model for SphSurrogate {
+impl Corrected {
+    /// The correction `fit` of `base`, which must be the model it was fitted on.
+    pub fn new(base: Arc<dyn Model>, fit: Arc<Surrogate>) -> Result<Corrected, String> {
+        if base.name() != fit.base {
+            return Err(format!(
+                "the surrogate corrects {}, not {}",
+                fit.base,
+                base.name()
+            ));
+        }
+        Ok(Corrected { base, fit })
+    }
+
+    /// The fitted correction.
+    pub fn fit(&self) -> &Surrogate {
+        &self.fit
+    }
+}
+
+impl Model for Corrected {
     fn name(&self) -> &'static str {
         "sph-surrogate"
     }
 
     fn run(&self, case: &Case) -> Result<Record, RunError> {
-        let s: &Arc<Surrogate> = case.surrogate.as_ref().ok_or_else(|| {
-            RunError::Invalid(
-                "sph-surrogate needs a fitted surrogate: [surrogate] file = \"...\" in the study, written by `splash surrogate fit`".into(),
-            )
-        })?;
-        let base = registry::model_by_name(&s.base).ok_or_else(|| {
-            RunError::Invalid(format!("the surrogate's base model {} is unknown", s.base))
-        })?;
-        let factors = s.factors(case)?;
-        let from = base.run(case)?;
+        let factors = self.fit.factors(case)?;
+        let from = self.base.run(case)?;
         let mut out = Record::default();
-        for (name, f) in factors {
-            let value = from.get(name).map(|v| v * f);
-            if let Some(slot) = out.get_mut(name) {
-                *slot = value;
-            }
+        for (output, f) in factors {
+            out[output] = from[output].map(|v| v * f);
         }
         Ok(out)
     }
@@ -433,6 +444,7 @@ impl Model for SphSurrogate {
 mod tests {
     use super::*;
     use crate::Body;
+    use crate::rigid::Rigid;
 
     fn sphere(v: f64, m: f64) -> Case {
         let mut c = Case::new(Body::Sphere { radius_m: 0.6 }, v);
@@ -472,7 +484,7 @@ mod tests {
                 ("mass_kg".into(), &m),
                 ("pitch_deg".into(), &p),
             ],
-            outputs: vec![("peak_g".into(), target, base)],
+            outputs: vec![(Output::PeakG, target, base)],
         };
         let s = fit("rigid-vk", "sph", "sphere", &data).unwrap();
         let c = &s.corrections[0];
@@ -480,7 +492,7 @@ mod tests {
         assert!(c.loo_rms < 1e-12 && c.train_rms < 1e-12, "{c:?}");
         let case = sphere(4.5, 22.0);
         let f = s.factors(&case).unwrap();
-        assert_eq!(f[0].0, "peak_g");
+        assert_eq!(f[0].0, Output::PeakG);
         assert!((f[0].1.ln() - truth(4.5, 22.0)).abs() < 1e-12);
     }
 
@@ -494,7 +506,7 @@ mod tests {
                 ("mass_kg".into(), &m),
                 ("pitch_deg".into(), &p),
             ],
-            outputs: vec![("peak_g".into(), ones.clone(), ones)],
+            outputs: vec![(Output::PeakG, ones.clone(), ones)],
         };
         let s = fit("rigid-vk", "sph", "sphere", &data).unwrap();
         // Boundary points are inside.
@@ -517,10 +529,6 @@ mod tests {
                 .to_string()
                 .contains("trained on a sphere")
         );
-        assert!(matches!(
-            SphSurrogate.run(&sphere(5.0, 20.0)),
-            Err(RunError::Invalid(m)) if m.contains("[surrogate]")
-        ));
     }
 
     #[test]
@@ -528,15 +536,14 @@ mod tests {
         // The real use with a cheap target: rigid-wagner as the "high-fidelity" model, so the
         // prediction can be checked anywhere in the box.
         let (v, m, p) = grid();
-        let run = |name: &str| -> Vec<Record> {
-            let model = registry::model_by_name(name).unwrap();
+        let run = |model: &dyn Model| -> Vec<Record> {
             v.iter()
                 .zip(&m)
                 .map(|(&v, &m)| model.run(&sphere(v, m)).unwrap())
                 .collect()
         };
-        let (vk, wagner) = (run("rigid-vk"), run("rigid-wagner"));
-        let col = |r: &[Record], o: &str| r.iter().map(|r| r.get(o)).collect::<Vec<_>>();
+        let (vk, wagner) = (run(&Rigid::VON_KARMAN), run(&Rigid::WAGNER));
+        let col = |r: &[Record], o: Output| r.iter().map(|r| r[o]).collect::<Vec<_>>();
         let data = TrainingSet {
             inputs: vec![
                 ("velocity_m_s".into(), &v),
@@ -545,24 +552,22 @@ mod tests {
             ],
             outputs: CORRECTED
                 .iter()
-                .map(|&o| (o.to_string(), col(&wagner, o), col(&vk, o)))
+                .map(|&o| (o, col(&wagner, o), col(&vk, o)))
                 .collect(),
         };
         let fitted = Arc::new(fit("rigid-vk", "rigid-wagner", "sphere", &data).unwrap());
         for c in &fitted.corrections {
             assert!(c.n == 42 && c.loo_rms < 0.01, "{c:?}");
         }
+        let corrected = Corrected::new(Arc::new(Rigid::VON_KARMAN), fitted.clone()).unwrap();
+        assert!(Corrected::new(Arc::new(Rigid::WAGNER), fitted.clone()).is_err());
         let mut worst = 0.0f64;
         for (v, m) in [(3.7, 13.0), (5.5, 31.0), (8.2, 47.0), (6.1, 19.5)] {
-            let mut case = sphere(v, m);
-            case.surrogate = Some(fitted.clone());
-            let got = SphSurrogate.run(&case).unwrap();
-            let want = registry::model_by_name("rigid-wagner")
-                .unwrap()
-                .run(&case)
-                .unwrap();
-            for (o, c) in CORRECTED.iter().zip(&fitted.corrections) {
-                let err = (got.get(o).unwrap() / want.get(o).unwrap()).ln().abs();
+            let case = sphere(v, m);
+            let got = corrected.run(&case).unwrap();
+            let want = Rigid::WAGNER.run(&case).unwrap();
+            for (&o, c) in CORRECTED.iter().zip(&fitted.corrections) {
+                let err = (got[o].unwrap() / want[o].unwrap()).ln().abs();
                 assert!(
                     err < 4.0 * c.loo_rms.max(1e-6),
                     "{o} at ({v}, {m}): {err} vs {c:?}"

@@ -1,12 +1,12 @@
 //! Time histories (`Model::history`) agree with the records of the same runs: a history is
 //! what `splash history` draws, so its curve must peak where the record says.
 //!
-//! Bingman's thesis case (`bingman-1967-water-impact-loads-on-structures.txt`, Appendix B):
+//! Bingman's thesis case (Bingman 1967, *Water Impact Loads on Structures*, Appendix B):
 //! sphere R = 2 ft, W = 30 lb, h = 0.04 in, E = 10.5e6 psi, V0 = 20 ft/s.
 
 mod common;
 
-use splash_models::{Case, model_by_name};
+use splash_models::{Case, Model, Rigid, Shell, SolverSettings};
 
 fn thesis_case() -> Case {
     common::thesis_shell(0.04, 20.0)
@@ -15,14 +15,26 @@ fn thesis_case() -> Case {
 #[test]
 fn every_physical_model_of_this_crate_has_a_history_that_peaks_as_its_record_says() {
     let case = thesis_case();
-    for name in ["rigid-vk", "rigid-wagner", "shell-2dof", "shell-2dof-wet"] {
-        let model = model_by_name(name).unwrap();
+    // The models are built with the default settings, so their window is the default one.
+    let t_end_s = SolverSettings::DEFAULT.t_end_s;
+    let models: [&dyn Model; 4] = [
+        &Rigid::VON_KARMAN,
+        &Rigid::WAGNER,
+        &Shell::CENTRE_OF_GRAVITY,
+        &Shell::LOWER_SURFACE,
+    ];
+    assert_eq!(
+        models.map(|m| m.name()),
+        ["rigid-vk", "rigid-wagner", "shell-2dof", "shell-2dof-wet"]
+    );
+    for model in models {
+        let name = model.name();
         let record = model.run(&case).unwrap();
         let history = model.history(&case, 4001).unwrap().expect("a history");
         assert_eq!(history.len(), 4001, "{name}");
         assert_eq!(history[0].t_s, 0.0, "{name} starts at contact");
         assert!(
-            (history.last().unwrap().t_s - case.solver.t_end_s).abs() < 1e-9 * case.solver.t_end_s,
+            (history.last().unwrap().t_s - t_end_s).abs() < 1e-9 * t_end_s,
             "{name} ends at t_end"
         );
         assert!(
@@ -45,7 +57,7 @@ fn every_physical_model_of_this_crate_has_a_history_that_peaks_as_its_record_say
         );
         let t_peak = record.t_peak_s.unwrap();
         assert!(
-            (history[i].t_s - t_peak).abs() < 2.0 * case.solver.t_end_s / 4000.0,
+            (history[i].t_s - t_peak).abs() < 2.0 * t_end_s / 4000.0,
             "{name}"
         );
         // Velocity falls from V0; depth grows.

@@ -1,5 +1,5 @@
 //! Rigid sphere against Bingman's Appendix A (Tables VII and VIII of
-//! `bingman-1967-water-impact-loads-on-structures.txt`, transcribed in shared/data) and
+//! Bingman 1967, *Water Impact Loads on Structures*, transcribed in data/published) and
 //! against the closed form of eq. 2.8 / 2.16.
 
 mod common;
@@ -9,7 +9,7 @@ use splash_models::rigid::{
     RigidProblem, SphereClosedForm, Theory, bingman_fd_history, general_record, run_rigid,
 };
 use splash_models::units::{FT, LB_MASS, LBF, PSI};
-use splash_models::{Body, Case, G0, RigidMethod};
+use splash_models::{Body, Case, G0, RigidMethod, SolverSettings};
 
 /// Decimals printed: the CSVs drop trailing zeros (".00500" became "0.005"), so the column's
 /// precision is the most decimals any of its cells shows.
@@ -17,8 +17,9 @@ fn decimals(s: &str) -> usize {
     s.split('.').nth(1).map_or(0, str::len)
 }
 
-/// Bingman's sphere: R ft, W lb, V0 ft/s, water of specific weight 62.5 lb/ft^3 (rho g).
-fn thesis_case(r_ft: f64, v_fps: f64, w_lb: f64, method: RigidMethod) -> Case {
+/// Bingman's sphere: R ft, W lb, V0 ft/s, water of specific weight 62.5 lb/ft^3 (rho g), with
+/// the solver settings of its run.
+fn thesis_case(r_ft: f64, v_fps: f64, w_lb: f64, method: RigidMethod) -> (Case, SolverSettings) {
     let mut case = Case::new(
         Body::Sphere {
             radius_m: r_ft * FT,
@@ -27,9 +28,12 @@ fn thesis_case(r_ft: f64, v_fps: f64, w_lb: f64, method: RigidMethod) -> Case {
     );
     case.mass_kg = Some(w_lb * LB_MASS);
     case.water.density_kg_m3 = 62.5 * LB_MASS / (FT * FT * FT);
-    case.solver.rigid_method = method;
-    case.solver.t_end_s = 0.0375; // the 40 increments of Appendix A
-    case
+    let solver = SolverSettings {
+        rigid_method: method,
+        t_end_s: 0.0375, // the 40 increments of Appendix A
+        ..SolverSettings::DEFAULT
+    };
+    (case, solver)
 }
 
 /// Acceleration and force come from dydot, which the IBM 1620 formed as the difference of two
@@ -58,8 +62,8 @@ fn step_at(t: f64) -> f64 {
 
 #[test]
 fn bingman_fd_reproduces_table_vii_to_the_printed_digits() {
-    let case = thesis_case(2.0, 20.0, 30.0, RigidMethod::BingmanFd);
-    let p = RigidProblem::new(&case, Theory::VonKarman).unwrap();
+    let (case, solver) = thesis_case(2.0, 20.0, 30.0, RigidMethod::BingmanFd);
+    let p = RigidProblem::new(&case, Theory::VonKarman, &solver).unwrap();
     let rows = bingman_fd_history(&p);
     let text = data("bingman_table_vii.csv");
     let lines: Vec<Vec<&str>> = text.lines().skip(1).map(cells).collect();
@@ -134,15 +138,15 @@ fn bingman_fd_reproduces_every_row_of_table_viii() {
             l[2].parse().unwrap(),
         );
         let (quantity, thesis, note) = (l[3], l[5].parse::<f64>().unwrap(), l[6]);
-        let case = thesis_case(r, v, w, RigidMethod::BingmanFd);
-        let p = RigidProblem::new(&case, Theory::VonKarman).unwrap();
+        let (case, solver) = thesis_case(r, v, w, RigidMethod::BingmanFd);
+        let p = RigidProblem::new(&case, Theory::VonKarman, &solver).unwrap();
         let rows = bingman_fd_history(&p);
         let peak = rows
             .iter()
             .copied()
             .max_by(|a, b| a.acc_g.total_cmp(&b.acc_g))
             .unwrap();
-        let rec = run_rigid(&case, Theory::VonKarman).unwrap();
+        let rec = run_rigid(&case, Theory::VonKarman, &solver).unwrap();
         let (ours, tol) = match quantity {
             "peak_acc_g" => (
                 rec.peak_g.unwrap(),
@@ -188,11 +192,8 @@ fn converged_sphere_sits_about_one_percent_below_the_printed_peaks() {
             l[2].parse().unwrap(),
         );
         let thesis: f64 = l[5].parse().unwrap();
-        let rec = run_rigid(
-            &thesis_case(r, v, w, RigidMethod::Converged),
-            Theory::VonKarman,
-        )
-        .unwrap();
+        let (case, solver) = thesis_case(r, v, w, RigidMethod::Converged);
+        let rec = run_rigid(&case, Theory::VonKarman, &solver).unwrap();
         // Same g as the thesis (32.2 ft/s^2) so only the step error remains.
         let ours = rec.peak_g.unwrap() * G0 / (32.2 * FT);
         let rel = ours / thesis - 1.0;
@@ -213,9 +214,9 @@ fn general_quadrature_agrees_with_the_closed_form_of_eq_2_16() {
         (2.5, 20.0, 30.0),
         (2.0, 10.0, 15.0),
     ] {
-        let case = thesis_case(r, v, w, RigidMethod::Converged);
-        let closed = run_rigid(&case, Theory::VonKarman).unwrap();
-        let p = RigidProblem::new(&case, Theory::VonKarman).unwrap();
+        let (case, solver) = thesis_case(r, v, w, RigidMethod::Converged);
+        let closed = run_rigid(&case, Theory::VonKarman, &solver).unwrap();
+        let p = RigidProblem::new(&case, Theory::VonKarman, &solver).unwrap();
         let general = general_record(&p, &case).unwrap();
         for (name, a, b) in [
             ("peak_g", closed.peak_g, general.peak_g),
@@ -259,11 +260,17 @@ fn appendix_a_virtual_mass_constant_4_3_lowers_the_peak_by_10_5_percent() {
     // Appendix A, "Effects of Changing the Virtual Mass": C = 26.18 -> C1 = 22.22 (k = pi/2 ->
     // 4/3) at R = 2 ft, W = 30 lb, V0 = 20 ft/s lowered the peak by 10.5 percent.
     for method in [RigidMethod::BingmanFd, RigidMethod::Converged] {
-        let base = thesis_case(2.0, 20.0, 30.0, method);
+        let (base, solver) = thesis_case(2.0, 20.0, 30.0, method);
         let mut lamb = base.clone();
         lamb.vm_constant = 4.0 / 3.0;
-        let a = run_rigid(&base, Theory::VonKarman).unwrap().peak_g.unwrap();
-        let b = run_rigid(&lamb, Theory::VonKarman).unwrap().peak_g.unwrap();
+        let a = run_rigid(&base, Theory::VonKarman, &solver)
+            .unwrap()
+            .peak_g
+            .unwrap();
+        let b = run_rigid(&lamb, Theory::VonKarman, &solver)
+            .unwrap()
+            .peak_g
+            .unwrap();
         let drop = (1.0 - b / a) * 100.0;
         assert!(
             (drop - 10.5).abs() < 0.3,

@@ -3,9 +3,12 @@
 
 use splash_models::body::Footprints;
 use splash_models::rigid::{RigidProblem, Theory, run_rigid};
-use splash_models::{Body, Case};
+use splash_models::{Body, Case, SolverSettings};
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::Arc;
+
+/// The solver settings of every run here: the defaults.
+const SOLVER: &SolverSettings = &SolverSettings::DEFAULT;
 
 fn case(body: Body, pitch_deg: f64) -> Case {
     let mut c = Case::new(body, 6.0);
@@ -123,15 +126,15 @@ fn a_pitched_capsule_footprint_is_held_from_its_largest_value() {
         "held where it stops growing"
     );
     let c = case(capsule, 15.0);
-    let vk = run_rigid(&c, Theory::VonKarman).unwrap();
+    let vk = run_rigid(&c, Theory::VonKarman, SOLVER).unwrap();
     assert!(vk.peak_g.unwrap().is_finite());
 }
 
 #[test]
 fn pitch_leaves_a_sphere_unchanged_and_lowers_a_cones_peak() {
     let sphere = Body::Sphere { radius_m: 0.6 };
-    let a = run_rigid(&case(sphere.clone(), 0.0), Theory::VonKarman).unwrap();
-    let b = run_rigid(&case(sphere, 20.0), Theory::VonKarman).unwrap();
+    let a = run_rigid(&case(sphere.clone(), 0.0), Theory::VonKarman, SOLVER).unwrap();
+    let b = run_rigid(&case(sphere, 20.0), Theory::VonKarman, SOLVER).unwrap();
     assert_eq!(a, b);
     // Challa Table 2 (pitch tests, numerical): the peak falls as the entry angle grows. Momentum
     // theory on the pitched footprint changes it too; the cone's footprint grows faster when
@@ -141,8 +144,8 @@ fn pitch_leaves_a_sphere_unchanged_and_lowers_a_cones_peak() {
         nose_radius_m: 0.0,
         base_radius_m: None,
     };
-    let c0 = run_rigid(&case(cone.clone(), 0.0), Theory::VonKarman).unwrap();
-    let c15 = run_rigid(&case(cone, 15.0), Theory::VonKarman).unwrap();
+    let c0 = run_rigid(&case(cone.clone(), 0.0), Theory::VonKarman, SOLVER).unwrap();
+    let c15 = run_rigid(&case(cone, 15.0), Theory::VonKarman, SOLVER).unwrap();
     assert!(c0.peak_g != c15.peak_g, "pitch must change a cone");
 }
 
@@ -154,8 +157,8 @@ fn wagner_over_von_karman_force_for_a_constant_velocity_wedge_is_pi_over_2_squar
         length_m: 1.0,
     };
     let c = case(wedge, 0.0);
-    let vk = RigidProblem::new(&c, Theory::VonKarman).unwrap();
-    let wg = RigidProblem::new(&c, Theory::Wagner).unwrap();
+    let vk = RigidProblem::new(&c, Theory::VonKarman, SOLVER).unwrap();
+    let wg = RigidProblem::new(&c, Theory::Wagner, SOLVER).unwrap();
     for y in [0.001, 0.01, 0.1] {
         let ratio = wg.mu(y).1 / vk.mu(y).1;
         assert!(
@@ -170,7 +173,7 @@ fn wagner_sphere_wets_three_r_y() {
     // SPEC "Models": Wagner's sphere c^2 = 3Ry instead of 2Ry (small depth).
     let sphere = Body::Sphere { radius_m: 1.0 };
     let c = case(sphere, 0.0);
-    let wg = RigidProblem::new(&c, Theory::Wagner).unwrap();
+    let wg = RigidProblem::new(&c, Theory::Wagner, SOLVER).unwrap();
     let y: f64 = 1e-6;
     let area = wg.area(y);
     assert!((area / (PI * 3.0 * y) - 1.0).abs() < 1e-5);
@@ -209,16 +212,16 @@ fn every_body_runs_and_peaks_lie_between_the_theories() {
     for body in bodies {
         for pitch in [0.0, 10.0] {
             let c = case(body.clone(), pitch);
-            let vk = run_rigid(&c, Theory::VonKarman)
+            let vk = run_rigid(&c, Theory::VonKarman, SOLVER)
                 .unwrap_or_else(|e| panic!("{body:?} {pitch}: {e}"));
-            let wg =
-                run_rigid(&c, Theory::Wagner).unwrap_or_else(|e| panic!("{body:?} {pitch}: {e}"));
+            let wg = run_rigid(&c, Theory::Wagner, SOLVER)
+                .unwrap_or_else(|e| panic!("{body:?} {pitch}: {e}"));
             let (a, b) = (vk.peak_g.unwrap(), wg.peak_g.unwrap());
             assert!(
                 a.is_finite() && a > 0.0 && b > a,
                 "{body:?} pitch {pitch}: vk {a} wagner {b}"
             );
-            assert!(vk.t_peak_s.unwrap() <= c.solver.t_end_s);
+            assert!(vk.t_peak_s.unwrap() <= SOLVER.t_end_s);
         }
     }
 }

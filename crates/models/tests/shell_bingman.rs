@@ -1,5 +1,5 @@
 //! The flexible shell against Bingman's Appendix B (Tables IX and X), Section V, Table VI and
-//! Fig. 30 (`bingman-1967-water-impact-loads-on-structures.txt`, tables in shared/data).
+//! Fig. 30 (Bingman 1967, *Water Impact Loads on Structures*, tables in data/published).
 //!
 //! The thesis case: sphere R = 2 ft, W = 30 lb, aluminium shell h = 0.04 in, E = 10.5e6 psi,
 //! nu = 0.3, water rho g = 62.5 lb/ft^3, V0 = 20 ft/s, k = pi/2.
@@ -13,9 +13,9 @@ use splash_models::ode::{Tolerance, dop853};
 use splash_models::rigid::THESIS_G;
 use splash_models::shell::{Formulation, ReplicaRow, ShellProblem, THESIS_STEP, Wetted};
 use splash_models::units::{FT, LBF, PSI};
-use splash_models::{Body, Case, G0, Record};
+use splash_models::{Case, G0, Record, ShellOptions, SolverSettings};
 
-/// The CSV's data rows, split on commas (the shared tables quote nothing).
+/// The CSV's data rows, split on commas (the published tables quote nothing).
 fn rows(text: &str) -> Vec<Vec<&str>> {
     text.lines()
         .skip(1)
@@ -28,12 +28,19 @@ fn thesis_case(h_in: f64, v_fps: f64) -> Case {
     common::thesis_shell(h_in, v_fps)
 }
 
+/// The solver settings of the replica of the 1967 program.
+const REPLICA: SolverSettings = SolverSettings {
+    thesis_replica: true,
+    ..SolverSettings::DEFAULT
+};
+
+/// The problem of `case` with the default shell options.
+fn problem(case: &Case, formulation: Formulation, solver: &SolverSettings) -> ShellProblem {
+    ShellProblem::new(case, formulation, solver, &ShellOptions::DEFAULT).unwrap()
+}
+
 fn replica(case: &Case, formulation: Formulation) -> Vec<ReplicaRow> {
-    let mut case = case.clone();
-    case.solver.thesis_replica = true;
-    ShellProblem::new(&case, formulation)
-        .unwrap()
-        .replica_history()
+    problem(case, formulation, &REPLICA).replica_history()
 }
 
 fn row_at(rows: &[ReplicaRow], t: f64) -> ReplicaRow {
@@ -46,16 +53,15 @@ fn row_at(rows: &[ReplicaRow], t: f64) -> ReplicaRow {
 /// The converged solution of the thesis' own model: footprint r^2 = 2Ry and masses W / 32.2
 /// ft/s^2 (SPEC "Definitions"), integrated to convergence.
 fn thesis_model(case: &Case) -> ShellProblem {
-    let mut p = ShellProblem::new(case, Formulation::CentreOfGravity).unwrap();
+    let mut p = problem(case, Formulation::CentreOfGravity, &SolverSettings::DEFAULT);
     p.wetted = Wetted::Paraboloid { radius: 2.0 * FT };
     p.mass *= G0 / THESIS_G;
     p.rho *= G0 / THESIS_G;
     p
 }
 
-fn record(case: &Case) -> Record {
-    ShellProblem::new(case, Formulation::CentreOfGravity)
-        .unwrap()
+fn record(case: &Case, solver: &SolverSettings) -> Record {
+    problem(case, Formulation::CentreOfGravity, solver)
         .record()
         .unwrap()
 }
@@ -253,7 +259,11 @@ fn section_v_peak_pressure_and_time_above_the_buckling_pressure() {
         "replica above p_cr over {grid_span} s"
     );
     // Converged: the peak is 0.6 % above the thesis' (its step error), and p > p_cr for 1.6 ms.
-    let p = ShellProblem::new(&case, Formulation::CentreOfGravity).unwrap();
+    let p = problem(
+        &case,
+        Formulation::CentreOfGravity,
+        &SolverSettings::DEFAULT,
+    );
     let trace = p.trace().unwrap();
     let rec = trace.solution.record;
     let peak = rec.peak_pressure_pa.unwrap() / PSI;
@@ -289,7 +299,11 @@ fn section_v_peaks_in_the_2_to_4_ms_window_at_10_ft_s() {
             a / THESIS_G
         };
         let peak = window_peak(&thesis_model(&case));
-        let ours = window_peak(&ShellProblem::new(&case, Formulation::CentreOfGravity).unwrap());
+        let ours = window_peak(&problem(
+            &case,
+            Formulation::CentreOfGravity,
+            &SolverSettings::DEFAULT,
+        ));
         let grid = replica(&case, Formulation::CentreOfGravity)
             .iter()
             .filter(|r| r.point.t >= 0.002 - 1e-9 && r.point.t <= 0.004 + 1e-9)
@@ -319,7 +333,9 @@ fn table_vi_coupled_frequencies() {
     for cells in rows(&data("bingman_table_vi.csv")) {
         let (h_in, v): (f64, f64) = (cells[0].parse().unwrap(), cells[1].parse().unwrap());
         let printed: f64 = cells[2].parse().unwrap();
-        let f = record(&thesis_case(h_in, v)).f_coupled_hz.unwrap();
+        let f = record(&thesis_case(h_in, v), &SolverSettings::DEFAULT)
+            .f_coupled_hz
+            .unwrap();
         assert!(
             (f / printed - 1.0).abs() < 0.06,
             "Table VI h = {h_in} in: {f:.1} Hz vs {printed} Hz"
@@ -333,11 +349,11 @@ fn a_quarter_inch_shell_rings_at_800_cps_on_the_thesis_grid_and_converges_to_the
     // cps ... only an average of 5 data points per cycle which was not adequate". On the
     // replica's grid 810 Hz; converged it is 904 Hz.
     let case = thesis_case(0.25, 20.0);
-    let mut rep = case.clone();
-    rep.solver.thesis_replica = true;
-    let grid = record(&rep).f_coupled_hz.unwrap();
+    let grid = record(&case, &REPLICA).f_coupled_hz.unwrap();
     assert!((grid / 800.0 - 1.0).abs() < 0.03, "replica {grid} Hz");
-    let converged = record(&case).f_coupled_hz.unwrap();
+    let converged = record(&case, &SolverSettings::DEFAULT)
+        .f_coupled_hz
+        .unwrap();
     assert!((converged / 904.0 - 1.0).abs() < 0.01, "{converged} Hz");
     // "whether the equations for a flexible structure would converge to the rigid body results
     // when the spring became very stiff": they do, in the motion. The c.g. velocity leaves the
@@ -347,10 +363,13 @@ fn a_quarter_inch_shell_rings_at_800_cps_on_the_thesis_grid_and_converges_to_the
     for (scale, bound) in [(1.0, 0.19), (100.0, 0.013), (1e4, 0.0009)] {
         let mut stiff = thesis_case(0.04, 20.0);
         stiff.shell.as_mut().unwrap().youngs_modulus_pa *= scale;
-        let trace = ShellProblem::new(&stiff, Formulation::CentreOfGravity)
-            .unwrap()
-            .trace()
-            .unwrap();
+        let trace = problem(
+            &stiff,
+            Formulation::CentreOfGravity,
+            &SolverSettings::DEFAULT,
+        )
+        .trace()
+        .unwrap();
         let (_, dv) = trace.max_over(0.0, 0.015, |q| (q.velocity - q.rigid_velocity).abs());
         let dv = dv / (20.0 * FT);
         assert!(
@@ -370,10 +389,13 @@ fn damping_makes_the_oscillation_decay() {
     let swing = |zeta: f64| -> Vec<f64> {
         let mut case = thesis_case(0.04, 20.0);
         case.damping_ratio = zeta;
-        let trace = ShellProblem::new(&case, Formulation::CentreOfGravity)
-            .unwrap()
-            .trace()
-            .unwrap();
+        let trace = problem(
+            &case,
+            Formulation::CentreOfGravity,
+            &SolverSettings::DEFAULT,
+        )
+        .trace()
+        .unwrap();
         (2..5)
             .map(|k| {
                 let (a, b) = (k as f64 * 3e-3, (k + 1) as f64 * 3e-3);
@@ -397,16 +419,16 @@ fn default_tolerance_converges_peak_and_frequency_to_1e_6() {
     // thesis case and Table VI's three shells (whose late peaks carry the most phase error).
     for (h, v) in [(0.04, 20.0), (0.032, 10.0), (0.05, 10.0), (0.08, 10.0)] {
         let at = |rtol: f64| {
-            let mut case = thesis_case(h, v);
-            case.solver.ode_rtol = rtol;
-            ShellProblem::new(&case, Formulation::CentreOfGravity)
-                .unwrap()
+            let case = thesis_case(h, v);
+            let solver = SolverSettings {
+                ode_rtol: rtol,
+                ..SolverSettings::DEFAULT
+            };
+            problem(&case, Formulation::CentreOfGravity, &solver)
                 .solve()
                 .unwrap()
         };
-        let default = Case::new(Body::Sphere { radius_m: 1.0 }, 1.0)
-            .solver
-            .ode_rtol;
+        let default = SolverSettings::default().ode_rtol;
         let (a, b, reference) = (at(default), at(default / 2.0), at(1e-13));
         for (name, get) in [
             (
@@ -455,9 +477,12 @@ fn both_formulations_describe_the_same_motion() {
     // integrated from the c.g. solution's state at 0.1 ms (its -(3/2)/t term forbids a start at
     // contact), gives the c.g. solution's deflection to 1e-9 of the peak at Table X's times
     // (both integrated to 1e-12).
-    let mut case = thesis_case(0.04, 20.0);
-    case.solver.ode_rtol = 1e-12;
-    let problem = ShellProblem::new(&case, Formulation::LowerSurface).unwrap();
+    let case = thesis_case(0.04, 20.0);
+    let solver = SolverSettings {
+        ode_rtol: 1e-12,
+        ..SolverSettings::DEFAULT
+    };
+    let problem = problem(&case, Formulation::LowerSurface, &solver);
     let trace = problem.trace().unwrap();
     let t0 = 1e-4;
     let p0 = trace.at(t0);
@@ -497,7 +522,7 @@ fn both_formulations_describe_the_same_motion() {
     // And the wet model's own record is the c.g. model's, plus the shell's acceleration:
     // several times the c.g.'s (Section V: "the shell accelerations could be several times
     // higher than the c.g. accelerations"; measured above 200 g).
-    let cg = record(&case);
+    let cg = record(&case, &solver);
     let wet = trace.solution.record;
     assert_eq!(wet.peak_g, cg.peak_g);
     assert!(cg.peak_shell_g.is_none());

@@ -11,7 +11,8 @@ use splash_models::shell::stiffness;
 use splash_models::shell::{Formulation, ShellProblem, Wetted, shock_duration_s};
 use splash_models::units::{FT, IN, PSI};
 use splash_models::{
-    Body, Case, DryFrequency, G0, Model, Record, RunError, ShellStiffness, model_by_name,
+    Body, Case, DryFrequency, G0, Model, Output, Record, RunError, Shell, ShellOptions,
+    ShellStiffness, SolverSettings,
 };
 
 /// Bingman's model at h = 0.04 in (tests/common).
@@ -19,16 +20,24 @@ fn thesis_case(v_fps: f64) -> Case {
     common::thesis_shell(0.04, v_fps)
 }
 
+/// The two shell models with the default settings and options.
+static SHELL: Shell = Shell::CENTRE_OF_GRAVITY;
+static WET: Shell = Shell::LOWER_SURFACE;
+
 fn shell() -> &'static dyn Model {
-    model_by_name("shell-2dof").unwrap()
+    &SHELL
 }
 
 fn wet() -> &'static dyn Model {
-    model_by_name("shell-2dof-wet").unwrap()
+    &WET
 }
 
 fn invalid(case: &Case) -> String {
-    match shell().run(case) {
+    invalid_with(shell(), case)
+}
+
+fn invalid_with(model: &dyn Model, case: &Case) -> String {
+    match model.run(case) {
         Err(RunError::Invalid(m)) => m,
         other => panic!("expected invalid, got {other:?}"),
     }
@@ -38,8 +47,6 @@ fn invalid(case: &Case) -> String {
 fn registry_names_both_models() {
     assert_eq!(shell().name(), "shell-2dof");
     assert_eq!(wet().name(), "shell-2dof-wet");
-    assert!(splash_models::MODEL_NAMES.contains(&"shell-2dof"));
-    assert!(splash_models::MODEL_NAMES.contains(&"shell-2dof-wet"));
 }
 
 #[test]
@@ -70,16 +77,16 @@ fn missing_and_unsupported_inputs_are_invalid_rows_saying_what_to_set() {
     };
     c.pitch_deg = 10.0;
     assert!(invalid(&c).contains("parameters.pitch"));
-    let mut c = base.clone();
-    c.shell_options.chi = 0.0;
-    assert!(invalid(&c).contains("shell.chi 0 must be in (0, 1]"));
-    let mut c = base.clone();
-    c.shell_options.shell_mass_kg = 20.0;
-    assert!(invalid(&c).contains("below the body mass"));
-    let mut c = base.clone();
-    c.solver.thesis_replica = true;
-    c.shell_options.chi = 2.0 / 3.0;
-    assert!(invalid(&c).contains("M_s = 0 and chi = 1"));
+    let mut s = Shell::CENTRE_OF_GRAVITY;
+    s.options.chi = 0.0;
+    assert!(invalid_with(&s, &base).contains("shell.chi 0 must be in (0, 1]"));
+    let mut s = Shell::CENTRE_OF_GRAVITY;
+    s.options.shell_mass_kg = 20.0;
+    assert!(invalid_with(&s, &base).contains("below the body mass"));
+    let mut s = Shell::CENTRE_OF_GRAVITY;
+    s.solver.thesis_replica = true;
+    s.options.chi = 2.0 / 3.0;
+    assert!(invalid_with(&s, &base).contains("M_s = 0 and chi = 1"));
     let mut c = base.clone();
     c.velocity_m_s = -1.0;
     assert!(invalid(&c).contains("velocity"));
@@ -96,7 +103,7 @@ fn the_record_is_complete_and_consistent() {
     let w = wet().run(&case).unwrap();
     let mass = case.mass_kg.unwrap();
     // Every output the shell produces, and null for what it does not.
-    for (name, v) in Record::COLUMNS.iter().zip(r.values()) {
+    for (name, v) in Output::ALL.map(Output::column).iter().zip(r.values()) {
         let expected_null = matches!(*name, "f_dry_hz" | "f_shift_pct" | "peak_shell_g");
         assert_eq!(v.is_none(), expected_null, "{name}: {v:?}");
         if let Some(v) = v {
@@ -162,19 +169,20 @@ fn dry_frequency_from_table_v_and_its_shift() {
     let table = DryFrequency::Table(points.clone().into());
     let mut case = thesis_case(10.0);
     case.gauge_m = Some(0.05 * IN);
-    case.shell_options.dry_frequency = Some(table);
-    let r = shell().run(&case).unwrap();
+    let mut model = Shell::CENTRE_OF_GRAVITY;
+    model.options.dry_frequency = Some(table);
+    let r = model.run(&case).unwrap();
     assert_eq!(r.f_dry_hz, Some(525.0));
     // Table VI's 0.050 in shell: coupled 395 Hz, 25 % below its dry 525 Hz.
     let shift = r.f_shift_pct.unwrap();
     assert!((shift - (r.f_coupled_hz.unwrap() / 525.0 - 1.0) * 100.0).abs() < 1e-12);
     assert!((-26.0..-24.0).contains(&shift), "{shift} %");
     // Per unit gauge, and outside the table (null).
-    case.shell_options.dry_frequency = Some(DryFrequency::PerGauge(10_500.0 / IN));
-    assert!((shell().run(&case).unwrap().f_dry_hz.unwrap() - 525.0).abs() < 1e-9);
-    case.shell_options.dry_frequency = Some(DryFrequency::Table(points.into()));
+    model.options.dry_frequency = Some(DryFrequency::PerGauge(10_500.0 / IN));
+    assert!((model.run(&case).unwrap().f_dry_hz.unwrap() - 525.0).abs() < 1e-9);
+    model.options.dry_frequency = Some(DryFrequency::Table(points.into()));
     case.gauge_m = Some(0.1 * IN);
-    let r = shell().run(&case).unwrap();
+    let r = model.run(&case).unwrap();
     assert_eq!((r.f_dry_hz, r.f_shift_pct), (None, None));
 }
 
@@ -191,7 +199,13 @@ fn inline_footprint_and_rigid_comparator_match_the_general_ones() {
     ] {
         let mut case = thesis_case(20.0);
         case.body = body.clone();
-        let p = ShellProblem::new(&case, Formulation::CentreOfGravity).unwrap();
+        let p = ShellProblem::new(
+            &case,
+            Formulation::CentreOfGravity,
+            &SolverSettings::DEFAULT,
+            &ShellOptions::DEFAULT,
+        )
+        .unwrap();
         let f = Footprints::new(&body, 0.0, 1.0).unwrap();
         for i in 0..200 {
             let y = i as f64 * 0.005;
@@ -205,12 +219,17 @@ fn inline_footprint_and_rigid_comparator_match_the_general_ones() {
     // The rigid comparator integrated beside the shell peaks where rigid-vk's closed form does
     // (eq. 2.16), to the tolerance.
     let case = thesis_case(20.0);
-    let trace = ShellProblem::new(&case, Formulation::CentreOfGravity)
-        .unwrap()
-        .trace()
-        .unwrap();
+    let trace = ShellProblem::new(
+        &case,
+        Formulation::CentreOfGravity,
+        &SolverSettings::DEFAULT,
+        &ShellOptions::DEFAULT,
+    )
+    .unwrap()
+    .trace()
+    .unwrap();
     let (t, a) = trace.max_over(0.0, 0.015, |q| q.rigid_accel);
-    let rigid = run_rigid(&case, Theory::VonKarman).unwrap();
+    let rigid = run_rigid(&case, Theory::VonKarman, &SolverSettings::DEFAULT).unwrap();
     assert!(
         (a / G0 / rigid.peak_g.unwrap() - 1.0).abs() < 1e-7,
         "{a} vs {:?}",
@@ -218,9 +237,11 @@ fn inline_footprint_and_rigid_comparator_match_the_general_ones() {
     );
     assert!((t / rigid.t_peak_s.unwrap() - 1.0).abs() < 1e-4);
     // And its velocity at 5 ms is eq. 2.8's at the depth the rigid quadrature reaches then.
-    let mut five = case.clone();
-    five.solver.t_end_s = 0.005;
-    let rp = RigidProblem::new(&five, Theory::VonKarman).unwrap();
+    let five = SolverSettings {
+        t_end_s: 0.005,
+        ..SolverSettings::DEFAULT
+    };
+    let rp = RigidProblem::new(&case, Theory::VonKarman, &five).unwrap();
     let v = rp.velocity(rp.depth_at_end().unwrap());
     assert!((trace.at(0.005).rigid_velocity / v - 1.0).abs() < 1e-8);
 }
@@ -228,23 +249,24 @@ fn inline_footprint_and_rigid_comparator_match_the_general_ones() {
 #[test]
 fn the_options_move_the_results_the_way_the_physics_says() {
     let base = thesis_case(20.0);
-    let run = |f: &dyn Fn(&mut Case)| {
+    let run = |f: &dyn Fn(&mut Case, &mut Shell)| {
         let mut c = base.clone();
-        f(&mut c);
-        shell().run(&c).unwrap()
+        let mut s = Shell::CENTRE_OF_GRAVITY;
+        f(&mut c, &mut s);
+        s.run(&c).unwrap()
     };
-    let r0 = run(&|_| {});
+    let r0 = run(&|_, _| {});
     // chi < 1: the water follows only part of the centre's motion, the spring sees less of the
     // virtual mass; the frequency rises by about sqrt(1/chi) (Table VI's theory was already 20 %
     // high: chi = 2/3 makes it worse).
-    let chi = run(&|c| c.shell_options.chi = 2.0 / 3.0);
+    let chi = run(&|_, s| s.options.chi = 2.0 / 3.0);
     let ratio = chi.f_coupled_hz.unwrap() / r0.f_coupled_hz.unwrap();
     assert!((ratio / 1.5f64.sqrt() - 1.0).abs() < 0.03, "{ratio}");
     // A shell mass M_s -> 0 is continuous with Bingman's massless shell, whose start is the
     // singular limit delta' = V0 / chi: the shell's own transient lasts until m* reaches M_s,
     // so the difference falls like M_s^(2/3) (1e-5 of the peak at M_s = 1e-9 M, 5e-7 at 1e-11).
     for (fraction, bound) in [(1e-9, 2e-5), (1e-11, 1e-6)] {
-        let tiny = run(&|c| c.shell_options.shell_mass_kg = fraction * c.mass_kg.unwrap());
+        let tiny = run(&|c, s| s.options.shell_mass_kg = fraction * c.mass_kg.unwrap());
         for (name, a, b) in [
             ("peak_g", tiny.peak_g, r0.peak_g),
             ("f_coupled_hz", tiny.f_coupled_hz, r0.f_coupled_hz),
@@ -260,8 +282,8 @@ fn the_options_move_the_results_the_way_the_physics_says() {
     }
     // The point-load stiffness (eq. 2.35) only matters in the first 0.015 in of penetration;
     // the Kelvin law stiffens the shell for longer (psi4' up to 12 %, Table II).
-    let maxc = run(&|c| c.shell_options.stiffness = ShellStiffness::MaxConcentrated);
-    let kelvin = run(&|c| c.shell_options.stiffness = ShellStiffness::Kelvin);
+    let maxc = run(&|_, s| s.options.stiffness = ShellStiffness::MaxConcentrated);
+    let kelvin = run(&|_, s| s.options.stiffness = ShellStiffness::Kelvin);
     let first = |r: &Record| r.first_peak_g.unwrap();
     assert!((first(&maxc) / first(&r0) - 1.0).abs() < 0.002);
     assert!(
@@ -270,18 +292,18 @@ fn the_options_move_the_results_the_way_the_physics_says() {
         first(&kelvin)
     );
     // Appendix A's virtual-mass constant 4/3 (instead of pi/2) lowers the loads.
-    let k43 = run(&|c| c.vm_constant = 4.0 / 3.0);
+    let k43 = run(&|c, _| c.vm_constant = 4.0 / 3.0);
     assert!(first(&k43) < 0.9 * first(&r0));
     // A capsule wider than the footprint in the window is the sphere; a narrow one holds its
     // footprint at the rim, and the run stays finite.
-    let wide = run(&|c| {
+    let wide = run(&|c, _| {
         c.body = Body::Capsule {
             radius_m: 2.0 * FT,
             base_radius_m: FT,
         }
     });
     assert_eq!(wide, r0);
-    let narrow = run(&|c| {
+    let narrow = run(&|c, _| {
         c.body = Body::Capsule {
             radius_m: 2.0 * FT,
             base_radius_m: 0.3 * FT,
@@ -289,17 +311,26 @@ fn the_options_move_the_results_the_way_the_physics_says() {
     });
     assert!(narrow.peak_g.unwrap().is_finite() && narrow.peak_g != r0.peak_g);
     // The wet formulation with M_s > 0 and chi < 1 (eq. 2.45 generalised) runs too.
-    let mut c = base.clone();
-    c.shell_options.shell_mass_kg = 0.05;
-    c.shell_options.chi = 2.0 / 3.0;
-    assert!(wet().run(&c).unwrap().peak_shell_g.unwrap().is_finite());
+    let mut w = Shell::LOWER_SURFACE;
+    w.options.shell_mass_kg = 0.05;
+    w.options.chi = 2.0 / 3.0;
+    assert!(w.run(&base).unwrap().peak_shell_g.unwrap().is_finite());
 }
 
 #[test]
 fn replica_record_is_read_off_the_step_grid() {
-    let mut case = thesis_case(20.0);
-    case.solver.thesis_replica = true;
-    let p = ShellProblem::new(&case, Formulation::CentreOfGravity).unwrap();
+    let case = thesis_case(20.0);
+    let solver = SolverSettings {
+        thesis_replica: true,
+        ..SolverSettings::DEFAULT
+    };
+    let p = ShellProblem::new(
+        &case,
+        Formulation::CentreOfGravity,
+        &solver,
+        &ShellOptions::DEFAULT,
+    )
+    .unwrap();
     assert_eq!(
         p.wetted,
         Wetted::Segment {
@@ -319,10 +350,15 @@ fn replica_record_is_read_off_the_step_grid() {
     // Table IX: the impact peak on the grid is 3470.956 lb / 30 lb at 0.00125 s.
     assert!((r.first_peak_g.unwrap() - 3470.956 / 30.0).abs() < 0.01);
     // The wet replica's shell acceleration, in the program's g.
-    let w = ShellProblem::new(&case, Formulation::LowerSurface)
-        .unwrap()
-        .record()
-        .unwrap();
+    let w = ShellProblem::new(
+        &case,
+        Formulation::LowerSurface,
+        &solver,
+        &ShellOptions::DEFAULT,
+    )
+    .unwrap()
+    .record()
+    .unwrap();
     assert!(w.peak_shell_g.unwrap() > 500.0);
 }
 
@@ -342,7 +378,13 @@ fn speed_of_shell_2dof() {
         sum += model.run(c).unwrap().peak_g.unwrap();
     }
     let dt = start.elapsed().as_secs_f64();
-    let p = ShellProblem::new(&cases[0], Formulation::CentreOfGravity).unwrap();
+    let p = ShellProblem::new(
+        &cases[0],
+        Formulation::CentreOfGravity,
+        &SolverSettings::DEFAULT,
+        &ShellOptions::DEFAULT,
+    )
+    .unwrap();
     let s = p.solve().unwrap();
     println!(
         "shell-2dof: {:.0} runs/s ({:.1} us/run); thesis case at 10 ft/s: {} RHS evaluations \

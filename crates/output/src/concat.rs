@@ -301,7 +301,7 @@ mod tests {
     use crate::piece::STUDY_HASH_KEY;
     use crate::testutil::{TempDir, layout, sample_rows};
     use crate::{RunsWriter, data_digest};
-    use splash_runner::RowSink;
+    use splash_core::RowSink;
 
     fn group_rows(path: &Path) -> Vec<u64> {
         row_group_rows(path).unwrap()
@@ -390,7 +390,7 @@ mod timing {
     use crate::parts::{PartsDir, part_ranges};
     use crate::piece::STUDY_HASH_KEY;
     use crate::testutil::{TempDir, layout, sample_rows};
-    use splash_runner::RowSink;
+    use splash_core::RowSink;
 
     /// Time of joining 10^6 rows of whole-row-group parts (the copy path) and of parts an
     /// eighth of a row group (the re-encode path), best of three. Run in release:

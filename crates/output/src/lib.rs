@@ -12,12 +12,13 @@
 //!   column names, `null` (never zero) where a value was not computed.
 //!
 //! ```
-//! use splash_models::{Body, Case, Property, Record};
+//! use splash_core::{Body, Case, Input, InputValues, Record, Row, RowSink, Status};
 //! use splash_output::{read_metadata, RunsLayout, RunsWriter};
-//! use splash_runner::{Row, RowSink, Status};
 //!
 //! let dir = std::env::temp_dir().join(format!("splash-output-doctest-{}", std::process::id()));
-//! let layout = RunsLayout { models: vec!["rigid-vk".into()], properties: vec![Property::Radius] };
+//! // The design variables and a varied radius.
+//! let inputs = Input::columns(&[Input::Radius]);
+//! let layout = RunsLayout { models: vec!["rigid-vk".into()], inputs: inputs.clone() };
 //! let mut w = RunsWriter::create(&dir, layout, vec![("splash.seed".into(), "7".into())])?;
 //! let row = Row {
 //!     run_id: 0,
@@ -25,7 +26,7 @@
 //!     model: 0,
 //!     status: Status::Ok,
 //!     message: None,
-//!     case: Case::new(Body::Sphere { radius_m: 0.61 }, 6.1),
+//!     inputs: InputValues::of(&Case::new(Body::Sphere { radius_m: 0.61 }, 6.1), &inputs),
 //!     record: Record { peak_g: Some(21.5), ..Record::default() },
 //!     elapsed_s: 1e-5,
 //! };

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::thread::JoinHandle;
 
-use splash_runner::{Row, RowSink, Tally};
+use splash_core::{Row, RowSink, Tally};
 
 use crate::atomic::create_dir_durably;
 use crate::piece::{

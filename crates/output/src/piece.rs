@@ -20,7 +20,7 @@ use parquet::arrow::arrow_reader::{
     ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReaderBuilder,
 };
 use parquet::file::metadata::ParquetMetaDataReader;
-use splash_runner::{Status, Tally};
+use splash_core::{Status, Tally};
 
 use crate::RunsLayout;
 use crate::runs::runs_schema;
@@ -273,7 +273,7 @@ mod tests {
     use super::*;
     use crate::RunsWriter;
     use crate::testutil::{TempDir, layout, sample_rows};
-    use splash_runner::RowSink;
+    use splash_core::RowSink;
 
     /// A piece of sample rows `runs`, with the given extra metadata.
     fn write_piece(dir: &Path, runs: Range<u64>, extra: &[(&str, &str)]) -> PathBuf {
@@ -355,7 +355,7 @@ mod tests {
         };
         assert!(check_piece(&path, &wrong_shard).is_err());
         let other_layout = RunsLayout {
-            properties: vec![],
+            inputs: splash_core::Input::columns(&[]),
             ..layout()
         };
         let wrong_cols = PieceSpec {

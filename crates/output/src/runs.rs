@@ -16,8 +16,7 @@ use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, Encoding, ZstdLevel};
 use parquet::file::properties::WriterProperties;
 use parquet::schema::types::ColumnPath;
-use splash_models::{Property, Record};
-use splash_runner::{Row, RowSink};
+use splash_core::{ColumnKind, Input, N_INPUTS, N_OUTPUTS, Output, Row, RowSink};
 
 use crate::atomic::PartialFile;
 use crate::{OutputError, RUNS_FILE};
@@ -39,30 +38,28 @@ pub const ROW_GROUP_ROWS: usize = 1 << 17;
 pub const ZSTD_LEVEL: i32 = 1;
 
 /// What a `runs.parquet` holds besides the fixed columns: the model names (a row's
-/// `Row::model` indexes this list) and the fixed properties the study varies, one input column
-/// each, in this order.
+/// `Row::model` indexes this list) and its input columns (a row's `Row::inputs`, in this
+/// order).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunsLayout {
     /// The study's `models`, in study order: `Row::model` is an index into this.
     pub models: Vec<String>,
-    /// The varied properties, in column order; each gets a nullable Float64 column named
-    /// `Property::column_name()`.
-    pub properties: Vec<Property>,
+    /// The input columns, in table order (`Input::columns` of the study's varied inputs):
+    /// each a Float64 column named `Input::column()`, nullable where the input table says.
+    pub inputs: Vec<Input>,
 }
 
-/// Input columns every runs table has, after the identifying columns, in order.
-const INPUTS: [(&str, bool); 6] = [
-    ("velocity_m_s", false),
-    ("pitch_deg", false),
-    ("mass_kg", true),
-    ("gauge_m", true),
-    ("damping_ratio", false),
-    ("vm_constant", false),
-];
+/// Whether an input's column may hold nulls.
+fn nullable(input: Input) -> bool {
+    match input.spec().column_kind {
+        ColumnKind::Always { nullable } => nullable,
+        ColumnKind::WhenVaried => true,
+    }
+}
 
 /// The arrow schema of `runs.parquet` for `layout`: `run_id`, `point_id`, `model`, `status`,
-/// `message`, the six design variables, the varied properties, the `Record` outputs,
-/// `elapsed_s`. Nullable exactly where a value can be missing.
+/// `message`, the input columns, the outputs (in `Output::ALL` order), `elapsed_s`. Nullable
+/// exactly where a value can be missing.
 pub(crate) fn runs_schema(layout: &RunsLayout) -> Schema {
     let mut fields = vec![
         Field::new("run_id", DataType::UInt64, false),
@@ -72,20 +69,15 @@ pub(crate) fn runs_schema(layout: &RunsLayout) -> Schema {
         Field::new("message", DataType::Utf8, true),
     ];
     fields.extend(
-        INPUTS
-            .iter()
-            .map(|&(name, nullable)| Field::new(name, DataType::Float64, nullable)),
-    );
-    fields.extend(
         layout
-            .properties
+            .inputs
             .iter()
-            .map(|p| Field::new(p.column_name(), DataType::Float64, true)),
+            .map(|&i| Field::new(i.column(), DataType::Float64, nullable(i))),
     );
     fields.extend(
-        Record::COLUMNS
+        Output::ALL
             .iter()
-            .map(|&name| Field::new(name, DataType::Float64, true)),
+            .map(|o| Field::new(o.column(), DataType::Float64, true)),
     );
     fields.push(Field::new("elapsed_s", DataType::Float64, false));
     Schema::new(fields)
@@ -134,12 +126,12 @@ impl RunsWriter {
         metadata: Vec<(String, String)>,
     ) -> Result<RunsWriter, OutputError> {
         let target = dir.join(name);
-        for (i, p) in layout.properties.iter().enumerate() {
-            if layout.properties[..i].contains(p) {
+        for (i, p) in layout.inputs.iter().enumerate() {
+            if layout.inputs[..i].contains(p) {
                 return Err(OutputError::schema(
                     &target,
-                    p.column_name(),
-                    "property listed twice in the layout",
+                    p.column(),
+                    "input listed twice in the layout",
                 ));
             }
         }
@@ -247,22 +239,31 @@ impl RunsWriter {
         let mut message = StringBuilder::with_capacity(n, message_bytes);
         // The Float64 columns are allocated at full length and written by index rather than
         // pushed: a push reads and writes the Vec's length in memory, and with thirty columns
-        // per row those loop-carried loads and stores, not the data, were the cost.
+        // per row those loop-carried loads and stores, not the data, were the cost. A null's
+        // slot keeps the 0.0 filler: it is masked by the validity bitmap and never reaches the
+        // file. Validity is gathered as one bit mask per row and packed into bitmaps at the
+        // end, cheaper than one bitmap builder per column per cell.
         let zeros = || vec![0.0f64; n];
         let mut run_id = Vec::with_capacity(n);
         let mut point_id = Vec::with_capacity(n);
-        let (mut velocity, mut pitch, mut damping, mut vm_constant, mut elapsed) =
-            (zeros(), zeros(), zeros(), zeros(), zeros());
-        // Nullable inputs (mass, gauge, then the varied properties) and the outputs. A null's
-        // slot keeps the 0.0 filler: it is masked by the validity bitmap and never reaches the
-        // file. Validity is gathered as one bit mask per row and packed into bitmaps at the end,
-        // cheaper than one bitmap builder per column per cell.
-        let props = &self.layout.properties;
-        let mut inputs: Vec<Vec<f64>> = (0..2 + props.len()).map(|_| zeros()).collect();
-        let mut outputs: [Vec<f64>; Record::COLUMNS.len()] = std::array::from_fn(|_| zeros());
+        let mut elapsed = zeros();
+        let n_inputs = self.layout.inputs.len();
+        if let Some(r) = rows.iter().find(|r| r.inputs.len() != n_inputs) {
+            return Err(OutputError::schema(
+                &self.file.partial,
+                "inputs",
+                &format!(
+                    "run {} carries {} input values for the layout's {n_inputs} input columns",
+                    r.run_id,
+                    r.inputs.len()
+                ),
+            ));
+        }
+        let mut inputs: Vec<Vec<f64>> = (0..n_inputs).map(|_| zeros()).collect();
+        let mut outputs: [Vec<f64>; N_OUTPUTS] = std::array::from_fn(|_| zeros());
         let mut inputs_valid: Vec<u32> = Vec::with_capacity(n);
         let mut outputs_valid: Vec<u32> = Vec::with_capacity(n);
-        const { assert!(2 + Property::ALL.len() <= 32 && Record::COLUMNS.len() <= 32) };
+        const { assert!(N_INPUTS <= 32 && N_OUTPUTS <= 32) };
 
         for (i, r) in rows.iter().enumerate() {
             run_id.push(r.run_id);
@@ -270,19 +271,12 @@ impl RunsWriter {
             model.append_value(&models[r.model as usize]);
             status.append_value(r.status.as_str());
             message.append_option(r.message.as_deref());
-            velocity[i] = r.case.velocity_m_s;
-            pitch[i] = r.case.pitch_deg;
-            damping[i] = r.case.damping_ratio;
-            vm_constant[i] = r.case.vm_constant;
             elapsed[i] = r.elapsed_s;
 
             let mut mask = 0u32;
-            for (c, v) in [r.case.mass_kg, r.case.gauge_m]
-                .into_iter()
-                .chain(props.iter().map(|&p| r.case.property(p)))
-                .enumerate()
-            {
-                inputs[c][i] = v.unwrap_or(0.0);
+            for (c, column) in inputs.iter_mut().enumerate() {
+                let v = r.inputs.get(c);
+                column[i] = v.unwrap_or(0.0);
                 mask |= u32::from(v.is_some()) << c;
             }
             inputs_valid.push(mask);
@@ -295,30 +289,25 @@ impl RunsWriter {
             outputs_valid.push(mask);
         }
 
-        let f64s = |v: Vec<f64>| -> ArrayRef { Arc::new(Float64Array::from(v)) };
-        let mut inputs = inputs
-            .into_iter()
-            .enumerate()
-            .map(|(c, v)| nullable_f64s(v, &inputs_valid, c));
         let mut columns: Vec<ArrayRef> = Vec::with_capacity(self.schema.fields().len());
         columns.push(Arc::new(UInt64Array::from(run_id)));
         columns.push(Arc::new(UInt64Array::from(point_id)));
         columns.push(Arc::new(model.finish()));
         columns.push(Arc::new(status.finish()));
         columns.push(Arc::new(message.finish()));
-        columns.push(f64s(velocity));
-        columns.push(f64s(pitch));
-        columns.extend(inputs.by_ref().take(2)); // mass_kg, gauge_m
-        columns.push(f64s(damping));
-        columns.push(f64s(vm_constant));
-        columns.extend(inputs); // the varied properties
+        columns.extend(
+            inputs
+                .into_iter()
+                .enumerate()
+                .map(|(c, v)| nullable_f64s(v, &inputs_valid, c)),
+        );
         columns.extend(
             outputs
                 .into_iter()
                 .enumerate()
                 .map(|(c, v)| nullable_f64s(v, &outputs_valid, c)),
         );
-        columns.push(f64s(elapsed));
+        columns.push(Arc::new(Float64Array::from(elapsed)));
 
         RecordBatch::try_new(self.schema.clone(), columns)
             .map_err(|e| OutputError::arrow(&self.file.partial, e))
@@ -433,7 +422,7 @@ pub(crate) fn writer_properties(
         ))
         .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
         .set_key_value_metadata(Some(crate::file_key_values(metadata)));
-    for name in Record::COLUMNS.iter().copied().chain(["elapsed_s"]) {
+    for name in Output::ALL.iter().map(|o| o.column()).chain(["elapsed_s"]) {
         debug_assert!(schema.field_with_name(name).is_ok());
         builder = builder.set_column_dictionary_enabled(ColumnPath::from(name), false);
     }
@@ -453,7 +442,7 @@ mod tests {
     use arrow_array::cast::AsArray;
     use arrow_array::types::{Float64Type, UInt64Type};
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-    use splash_runner::Status;
+    use splash_core::Status;
 
     fn read_all(path: &Path) -> (SchemaRef, RecordBatch, usize) {
         let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path).unwrap()).unwrap();
@@ -508,9 +497,9 @@ mod tests {
             ("radius_m", DataType::Float64, true),
         ];
         expected.extend(
-            Record::COLUMNS
+            Output::ALL
                 .iter()
-                .map(|&c| (c, DataType::Float64, true)),
+                .map(|o| (o.column(), DataType::Float64, true)),
         );
         expected.push(("elapsed_s", DataType::Float64, false));
         let got: Vec<(&str, DataType, bool)> = schema
@@ -547,15 +536,19 @@ mod tests {
                 (!message.is_null(i)).then(|| message.value(i)),
                 r.message.as_deref()
             );
-            assert_eq!(f64s("velocity_m_s").value(i), r.case.velocity_m_s);
-            assert_eq!(f64s("pitch_deg").value(i), r.case.pitch_deg);
-            assert_eq!(opt(&f64s("mass_kg"), i), r.case.mass_kg);
-            assert_eq!(opt(&f64s("gauge_m"), i), r.case.gauge_m);
-            assert_eq!(f64s("damping_ratio").value(i), r.case.damping_ratio);
-            assert_eq!(f64s("vm_constant").value(i), r.case.vm_constant);
-            assert_eq!(opt(&f64s("radius_m"), i), r.case.property(Property::Radius));
-            for (name, v) in Record::COLUMNS.iter().zip(r.record.values()) {
-                assert_eq!(opt(&f64s(name), i), v, "{name} of row {i}");
+            for (j, input) in layout().inputs.iter().enumerate() {
+                assert_eq!(
+                    opt(&f64s(input.column()), i),
+                    r.inputs.get(j),
+                    "{input} of row {i}"
+                );
+            }
+            // The sample's radius: its sphere's, null for the wedge points (testutil).
+            let radius = (r.point_id % 5 != 4).then(|| [0.3, 0.61, 1.2][(r.point_id % 3) as usize]);
+            assert_eq!(opt(&f64s("radius_m"), i), radius);
+            assert_eq!(f64s("damping_ratio").value(i), 0.0375);
+            for (o, v) in Output::ALL.iter().zip(r.record.values()) {
+                assert_eq!(opt(&f64s(o.column()), i), v, "{o} of row {i}");
             }
             assert_eq!(f64s("elapsed_s").value(i), r.elapsed_s);
         }
@@ -673,7 +666,7 @@ mod tests {
         let dir = TempDir::new("dup-prop");
         let l = RunsLayout {
             models: vec!["m".into()],
-            properties: vec![Property::Radius, Property::Radius],
+            inputs: vec![Input::Radius, Input::Radius],
         };
         let err = RunsWriter::create(dir.path(), l, vec![]).unwrap_err();
         assert!(err.to_string().contains("radius_m"), "{err}");

@@ -22,7 +22,7 @@
 
 use std::path::{Path, PathBuf};
 
-use splash_models::Record;
+use splash_core::Output;
 use splash_stats::{Bootstrap, PickFreeze, StatsError, sobol_indices};
 
 use crate::summary::{NOT_OK, RunsColumns, Statuses};
@@ -96,7 +96,7 @@ pub fn write_sobol(
     let mut rows = SobolRows::default();
     let mut skipped: Vec<String> = Vec::new();
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); models.len()];
-    for &output in Record::COLUMNS.iter() {
+    for output in Output::ALL.map(Output::column) {
         for v in values.iter_mut() {
             v.clear();
             v.resize(n_points, f64::NAN);
@@ -379,8 +379,8 @@ mod tests {
     use super::*;
     use crate::testutil::{TempDir, unit};
     use crate::{RunsLayout, RunsWriter, read_columns, read_metadata};
-    use splash_models::{Body, Case, Ishigami, Property, model_by_name};
-    use splash_runner::{Row, RowSink, Status};
+    use splash_core::{Body, Case, Input, InputValues, Model, Record, Row, RowSink, Status};
+    use splash_models::{Ishigami, SobolG};
     use std::f64::consts::PI;
 
     const D: usize = 3;
@@ -405,17 +405,19 @@ mod tests {
     /// apply to these inputs, but the path is the same), with a constant `f_dry_hz` that must be
     /// skipped for zero variance. run_id = point_id x 2 + model.
     fn rows(n_base: usize, failed: &[usize]) -> Vec<Row> {
+        let models: [&dyn Model; 2] = [&Ishigami::STANDARD, &SobolG::SALTELLI];
+        let columns = runs_layout().inputs;
         let mut out = Vec::new();
         for p in 0..n_base * (D + 2) {
             let mut case = Case::new(Body::Sphere { radius_m: 1.0 }, 1.0);
             for (k, v) in inputs(p).into_iter().enumerate() {
                 case.x[k] = Some(v);
             }
-            for (m, name) in ["ishigami", "sobol-g"].into_iter().enumerate() {
+            for (m, model) in models.into_iter().enumerate() {
                 let (status, record) = if m == 0 && failed.contains(&p) {
                     (Status::Failed, Record::default())
                 } else {
-                    let mut r = model_by_name(name).unwrap().run(&case).unwrap();
+                    let mut r = model.run(&case).unwrap();
                     if m == 1 {
                         r.f_dry_hz = Some(340.0);
                     }
@@ -427,7 +429,7 @@ mod tests {
                     model: m as u32,
                     status,
                     message: (status != Status::Ok).then(|| "failed on purpose".into()),
-                    case: case.clone(),
+                    inputs: InputValues::of(&case, &columns),
                     record,
                     elapsed_s: 1e-7,
                 });
@@ -436,12 +438,16 @@ mod tests {
         out
     }
 
-    fn write_runs(dir: &Path, rows: &[Row]) -> PathBuf {
-        let layout = RunsLayout {
+    /// Both models, the design variables and x1..x3.
+    fn runs_layout() -> RunsLayout {
+        RunsLayout {
             models: vec!["ishigami".into(), "sobol-g".into()],
-            properties: vec![Property::X(0), Property::X(1), Property::X(2)],
-        };
-        let mut w = RunsWriter::create(dir, layout, vec![]).unwrap();
+            inputs: Input::columns(&[Input::X1, Input::X2, Input::X3]),
+        }
+    }
+
+    fn write_runs(dir: &Path, rows: &[Row]) -> PathBuf {
+        let mut w = RunsWriter::create(dir, runs_layout(), vec![]).unwrap();
         for chunk in rows.chunks(4096) {
             w.write_rows(chunk).unwrap();
         }

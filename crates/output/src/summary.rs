@@ -20,7 +20,7 @@ use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray, UInt6
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::{ParquetRecordBatchReader, ParquetRecordBatchReaderBuilder};
-use splash_models::Record;
+use splash_core::{N_OUTPUTS, Output};
 use splash_stats::{order_statistic_ranks, wilson_interval};
 use statrs::statistics::{Data, OrderStatistics, Statistics};
 
@@ -105,11 +105,11 @@ pub fn write_summary(
     } = runs_table.models_and_statuses()?;
 
     // stats[m][j]: model m, output j; None where the model has no value of the output.
-    let mut stats: Vec<Vec<Option<Stats>>> = vec![vec![None; Record::COLUMNS.len()]; models.len()];
+    let mut stats: Vec<Vec<Option<Stats>>> = vec![vec![None; N_OUTPUTS]; models.len()];
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); models.len()];
-    for (j, &output) in Record::COLUMNS.iter().enumerate() {
-        runs_table.collect_ok_values(output, &codes, &mut values)?;
-        let limit = if output == "peak_g" {
+    for (j, output) in Output::ALL.into_iter().enumerate() {
+        runs_table.collect_ok_values(output.column(), &codes, &mut values)?;
+        let limit = if output == Output::PeakG {
             opts.g_limit
         } else {
             None
@@ -127,7 +127,7 @@ pub fn write_summary(
     for (m, model) in models.iter().enumerate() {
         for (j, s) in stats[m].iter().enumerate() {
             if let Some(s) = s {
-                rows.push(model, Record::COLUMNS[j], n_failed[m], s);
+                rows.push(model, Output::ALL[j].column(), n_failed[m], s);
             }
         }
     }
@@ -555,8 +555,7 @@ mod tests {
     use super::*;
     use crate::testutil::{TempDir, sample_rows};
     use crate::{RunsLayout, RunsWriter};
-    use splash_models::{Body, Case, Property};
-    use splash_runner::{Row, RowSink, Status};
+    use splash_core::{Body, Case, Input, InputValues, Record, Row, RowSink, Status};
 
     /// A summary read back as (model, output) -> one row of columns by name.
     struct Summary(RecordBatch);
@@ -614,7 +613,10 @@ mod tests {
             model,
             status,
             message: (status != Status::Ok).then(|| "why".to_string()),
-            case: Case::new(Body::Sphere { radius_m: 0.61 }, 6.0),
+            inputs: InputValues::of(
+                &Case::new(Body::Sphere { radius_m: 0.61 }, 6.0),
+                &Input::columns(&[]),
+            ),
             record,
             elapsed_s: 1e-6,
         }
@@ -624,7 +626,7 @@ mod tests {
     fn summarise(dir: &Path, rows: &[Row], models: &[&str], g_limit: Option<f64>) -> PathBuf {
         let layout = RunsLayout {
             models: models.iter().map(|s| s.to_string()).collect(),
-            properties: vec![],
+            inputs: Input::columns(&[]),
         };
         let mut w = RunsWriter::create(dir, layout, vec![]).unwrap();
         for chunk in rows.chunks(7) {
@@ -871,7 +873,7 @@ mod tests {
         let rows = sample_rows(1000);
         let layout = RunsLayout {
             models: vec!["a".into(), "b".into()],
-            properties: vec![Property::Radius],
+            inputs: Input::columns(&[Input::Radius]),
         };
         let mut w = RunsWriter::create(dir.path(), layout, vec![]).unwrap();
         for chunk in rows.chunks(333) {
@@ -885,7 +887,7 @@ mod tests {
                 .iter()
                 .filter(|r| r.model == m as u32 && r.status != Status::Ok)
                 .count() as u64;
-            for (j, out) in Record::COLUMNS.iter().enumerate() {
+            for (j, out) in Output::ALL.map(Output::column).iter().enumerate() {
                 let v: Vec<f64> = rows
                     .iter()
                     .filter(|r| r.model == m as u32 && r.status == Status::Ok)

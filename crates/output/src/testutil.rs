@@ -3,8 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use splash_models::{Body, Case, Record};
-use splash_runner::{Row, Status};
+use splash_core::{Body, Case, Input, InputValues, Record, Row, Status};
 
 use crate::RunsLayout;
 
@@ -47,6 +46,7 @@ pub fn unit(i: u64) -> f64 {
 /// a varied radius (null for the wedge points, which have none), every 7th run `invalid` and
 /// every 11th `failed` with a message, and the outputs each kind of model leaves `None`.
 pub fn sample_rows(n: usize) -> Vec<Row> {
+    let columns = layout().inputs;
     (0..n as u64)
         .map(|run_id| {
             let point_id = run_id / 2;
@@ -122,7 +122,7 @@ pub fn sample_rows(n: usize) -> Vec<Row> {
                 model,
                 status,
                 message,
-                case,
+                inputs: InputValues::of(&case, &columns),
                 record,
                 elapsed_s: 1e-5 * (1.0 + u(15)),
             }
@@ -134,6 +134,6 @@ pub fn sample_rows(n: usize) -> Vec<Row> {
 pub fn layout() -> RunsLayout {
     RunsLayout {
         models: vec!["rigid-vk".into(), "shell-2dof".into()],
-        properties: vec![splash_models::Property::Radius],
+        inputs: Input::columns(&[Input::Radius]),
     }
 }

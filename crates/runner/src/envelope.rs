@@ -6,7 +6,7 @@
 //! monotone scan brackets the crossing, and bisection narrows it to the requested relative
 //! width; each bisection value is also checked to lie between its bracket's ends.
 
-use splash_models::{Case, Model};
+use splash_core::{Case, Model};
 
 /// Search settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,15 +86,14 @@ pub fn max_safe_velocity(model: &dyn Model, point: &Case, s: &EnvelopeSearch) ->
     let mut peak = |v: f64| -> Result<f64, String> {
         runs += 1;
         case.velocity_m_s = v;
-        let row = crate::run_one(model, &case, 0, 0, 1);
-        match (row.status, row.record.peak_g) {
-            (crate::Status::Ok, Some(g)) => Ok(g),
-            (crate::Status::Ok, None) => Err(format!("{} gives no peak_g", model.name())),
-            (status, _) => Err(format!(
-                "{} at {v} m/s: {}: {}",
+        match crate::run_guarded(model, &case) {
+            Ok(r) => r
+                .peak_g
+                .ok_or_else(|| format!("{} gives no peak_g", model.name())),
+            Err(e) => Err(format!(
+                "{} at {v} m/s: {}: {e}",
                 model.name(),
-                status.as_str(),
-                row.message.unwrap_or_default()
+                e.status().as_str()
             )),
         }
     };
@@ -181,7 +180,7 @@ pub fn max_safe_velocity(model: &dyn Model, point: &Case, s: &EnvelopeSearch) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use splash_models::{Body, Record, RunError, model_by_name};
+    use splash_models::{Body, Record, Rigid, RunError};
 
     fn sphere(mass: f64) -> Case {
         let mut c = Case::new(Body::Sphere { radius_m: 0.6096 }, 1.0);
@@ -193,7 +192,7 @@ mod tests {
     fn rigid_sphere_envelope_is_v0_sqrt_limit_over_peak() {
         // Momentum theory: a(y) = V0^2 mu'(y)/(1 + mu)^3, so the peak scales exactly with V0^2
         // and the largest safe velocity is V0 sqrt(limit / peak(V0)).
-        let vk = model_by_name("rigid-vk").unwrap();
+        let vk = &Rigid::VON_KARMAN;
         for mass in [6.8, 13.6, 27.2] {
             let case = sphere(mass);
             let v0 = 6.0;
@@ -215,7 +214,7 @@ mod tests {
 
     #[test]
     fn out_of_range_limits_say_so() {
-        let vk = model_by_name("rigid-vk").unwrap();
+        let vk = &Rigid::VON_KARMAN;
         let low = max_safe_velocity(vk, &sphere(13.6), &EnvelopeSearch::new(5.0, 6.0, 1.0));
         assert_eq!(
             (low.status, low.v_max_m_s),

@@ -13,135 +13,22 @@
 
 pub mod envelope;
 
-/// Every model of `splash_models::MODEL_NAMES`, including those implemented outside the models
-/// crate (`sph`), or `None` for an unknown name.
-pub fn model_by_name(name: &str) -> Option<&'static dyn Model> {
-    static SPH: std::sync::LazyLock<splash_sph::SphModel> =
-        std::sync::LazyLock::new(Default::default);
-    match name {
-        "sph" => Some(&*SPH),
-        _ => splash_models::model_by_name(name),
-    }
-}
-
 use rayon::prelude::*;
-use splash_models::{Case, Model, Record, RunError};
+use splash_core::{Case, Input, InputValues, Model, Record, Row, RowSink, RunError, Status, Tally};
 use std::ops::Range;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
 
-/// Outcome of one run, as the `status` column spells it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Status {
-    /// The model produced a record.
-    Ok,
-    /// The model cannot handle this body or input.
-    Invalid,
-    /// The numerics diverged.
-    Diverged,
-    /// Anything else, including a panic caught in the model.
-    Failed,
-}
-
-impl Status {
-    /// Every status, in the order of their codes.
-    pub const ALL: [Status; 4] = [
-        Status::Ok,
-        Status::Invalid,
-        Status::Diverged,
-        Status::Failed,
-    ];
-
-    /// The `status` column's text.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Status::Ok => "ok",
-            Status::Invalid => "invalid",
-            Status::Diverged => "diverged",
-            Status::Failed => "failed",
-        }
-    }
-
-    fn of(err: &RunError) -> Status {
-        match err {
-            RunError::Invalid(_) => Status::Invalid,
-            RunError::Diverged(_) => Status::Diverged,
-            RunError::Failed(_) => Status::Failed,
-        }
-    }
-}
-
-/// One row of runs.parquet.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Row {
-    /// Stable id: point_id * number of models + model index.
-    pub run_id: u64,
-    /// Index of the design point.
-    pub point_id: u64,
-    /// Index of the model in the study's `models` list.
-    pub model: u32,
-    /// Outcome.
-    pub status: Status,
-    /// Why the run is not `ok`; `None` for ok runs.
-    pub message: Option<String>,
-    /// The design point: its design variables and any varied property are read from here.
-    pub case: Case,
-    /// The outputs (all `None` unless `status` is ok).
-    pub record: Record,
-    /// Wall time of this run, s: the only column allowed to differ between identical runs.
-    pub elapsed_s: f64,
-}
-
-/// Where rows go: the Parquet writer, a test's Vec, a hasher.
-pub trait RowSink: Send {
-    /// The sink's error.
-    type Error: std::error::Error + Send + Sync + 'static;
-    /// Take the next chunk of rows. Chunks arrive in increasing run_id order and cover the
-    /// ranges given to [`run_ranges`] without gaps inside a range ([`run`]: the whole study,
-    /// from run 0); a chunk never spans two ranges.
-    fn write_rows(&mut self, rows: &[Row]) -> Result<(), Self::Error>;
-}
-
 /// What the runner was asked to do: `n_points` design points, each through every model.
 pub struct Plan<'a, P> {
     /// The models, in the study's order (the `model` index of a row).
-    pub models: &'a [&'static dyn Model],
+    pub models: &'a [&'a dyn Model],
     /// Number of design points.
     pub n_points: u64,
     /// The case of a design point: a pure function of its index.
     pub point: P,
-}
-
-/// Counts of a finished batch.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Tally {
-    /// Rows written.
-    pub runs: u64,
-    /// Rows per status, in `Status::ALL` order.
-    pub by_status: [u64; 4],
-}
-
-impl Tally {
-    /// Rows whose status is not ok.
-    pub fn not_ok(&self) -> u64 {
-        self.runs - self.by_status[0]
-    }
-
-    /// Count one row of status `s`.
-    pub fn add(&mut self, s: Status) {
-        self.runs += 1;
-        self.by_status[s as usize] += 1;
-    }
-
-    /// The counts of two batches together (e.g. the parts of a resumed run).
-    pub fn merged(&self, other: &Tally) -> Tally {
-        let mut t = *self;
-        t.runs += other.runs;
-        for (a, b) in t.by_status.iter_mut().zip(other.by_status) {
-            *a += b;
-        }
-        t
-    }
+    /// The inputs each row carries of its point, in the runs table's column order.
+    pub columns: &'a [Input],
 }
 
 /// Why a batch stopped (a failed run never stops it).
@@ -165,7 +52,7 @@ pub enum RunnerError<E: std::error::Error + 'static> {
 /// cost hints for `case` (a study's first point), so that progress moves and the writer
 /// overlaps the compute. It depends on the plan alone, never on timing or thread count, so the
 /// sink sees the same sequence of chunks on every machine.
-pub fn chunk_runs(models: &[&'static dyn Model], case: &Case) -> u64 {
+pub fn chunk_runs(models: &[&dyn Model], case: &Case) -> u64 {
     let per_point: f64 = models.iter().map(|m| m.cost_hint_s(case).max(1e-9)).sum();
     let points = (0.25 / per_point).clamp(1.0, 32_768.0) as u64;
     points * models.len().max(1) as u64
@@ -279,27 +166,22 @@ where
         .into_par_iter()
         .flat_map_iter(|point_id| {
             let case = (plan.point)(point_id);
+            let inputs = InputValues::of(&case, plan.columns);
             let runs = runs.clone();
             plan.models
                 .iter()
                 .enumerate()
                 .filter(move |(m, _)| runs.contains(&(point_id * n_models + *m as u64)))
-                .map(move |(m, model)| run_one(*model, &case, point_id, m as u32, n_models))
+                .map(move |(m, model)| run_one(*model, &case, inputs, point_id, m as u32, n_models))
                 .collect::<Vec<_>>()
         })
         .collect()
 }
 
-/// One run: the model's error or panic becomes the row's status and message; an ok record with
-/// a non-finite output is a divergence, not a number.
-pub fn run_one(
-    model: &dyn Model,
-    case: &Case,
-    point_id: u64,
-    model_index: u32,
-    n_models: u64,
-) -> Row {
-    let started = Instant::now();
+/// One run of `model` on `case`, guarded: a panic inside the model becomes
+/// `RunError::Failed` with its message, and an ok record with a non-finite output is a
+/// divergence, not a number.
+pub fn run_guarded(model: &dyn Model, case: &Case) -> Result<Record, RunError> {
     let outcome = match catch_unwind(AssertUnwindSafe(|| model.run(case))) {
         Ok(r) => r,
         Err(payload) => {
@@ -314,23 +196,28 @@ pub fn run_one(
             )))
         }
     };
-    let outcome = outcome.and_then(|rec| {
-        match Record::COLUMNS
-            .iter()
-            .zip(rec.values())
-            .find(|(_, v)| v.is_some_and(|v| !v.is_finite()))
-        {
-            Some((name, v)) => Err(RunError::Diverged(format!(
-                "{name} came out {}",
-                v.unwrap()
-            ))),
-            None => Ok(rec),
-        }
-    });
+    outcome.and_then(|rec| match rec.first_non_finite() {
+        Some((output, v)) => Err(RunError::Diverged(format!("{output} came out {v}"))),
+        None => Ok(rec),
+    })
+}
+
+/// One run as a row ([`run_guarded`]): the model's error becomes the row's status and
+/// message. `inputs` are the point's column values.
+pub fn run_one(
+    model: &dyn Model,
+    case: &Case,
+    inputs: InputValues,
+    point_id: u64,
+    model_index: u32,
+    n_models: u64,
+) -> Row {
+    let started = Instant::now();
+    let outcome = run_guarded(model, case);
     let elapsed_s = started.elapsed().as_secs_f64();
     let (status, message, record) = match outcome {
         Ok(rec) => (Status::Ok, None, rec),
-        Err(e) => (Status::of(&e), Some(e.to_string()), Record::default()),
+        Err(e) => (e.status(), Some(e.to_string()), Record::default()),
     };
     Row {
         run_id: point_id * n_models + model_index as u64,
@@ -338,7 +225,7 @@ pub fn run_one(
         model: model_index,
         status,
         message,
-        case: case.clone(),
+        inputs,
         record,
         elapsed_s,
     }
@@ -347,7 +234,13 @@ pub fn run_one(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use splash_models::{Body, model_by_name};
+    use splash_core::Body;
+    use splash_models::Rigid;
+
+    const VK: &dyn Model = &Rigid::VON_KARMAN;
+    const WAGNER: &dyn Model = &Rigid::WAGNER;
+    /// The inputs the test rows carry.
+    const COLUMNS: &[Input] = &[Input::Velocity, Input::Weight];
 
     struct Panics;
     impl Model for Panics {
@@ -387,20 +280,13 @@ mod tests {
     }
 
     #[test]
-    fn every_model_name_has_a_model() {
-        for name in splash_models::MODEL_NAMES {
-            assert_eq!(super::model_by_name(name).map(|m| m.name()), Some(name));
-        }
-        assert!(super::model_by_name("rigid-xx").is_none());
-    }
-
-    #[test]
     fn a_panic_or_bad_input_is_a_row_and_the_batch_goes_on() {
-        let models = [&PANICS as &dyn Model, model_by_name("rigid-vk").unwrap()];
+        let models = [&PANICS as &dyn Model, VK];
         let plan = Plan {
             models: &models,
             n_points: 600,
             point,
+            columns: COLUMNS,
         };
         let prev = std::panic::take_hook();
         std::panic::set_hook(Box::new(|_| {}));
@@ -427,15 +313,12 @@ mod tests {
     /// range starts or ends inside a point (a part boundary) or inside a chunk.
     #[test]
     fn ranges_give_exactly_the_rows_of_the_whole_run() {
-        let models = [
-            model_by_name("rigid-vk").unwrap(),
-            model_by_name("rigid-wagner").unwrap(),
-            model_by_name("rigid-vk").unwrap(),
-        ];
+        let models = [VK, WAGNER, VK];
         let plan = Plan {
             models: &models,
             n_points: 40_000,
             point,
+            columns: COLUMNS,
         };
         let key = |rows: Vec<Row>| {
             rows.into_iter()
@@ -470,25 +353,24 @@ mod tests {
     #[test]
     #[should_panic(expected = "increasing")]
     fn overlapping_ranges_are_a_bug() {
-        let models = [model_by_name("rigid-vk").unwrap()];
+        let models = [VK];
         let plan = Plan {
             models: &models,
             n_points: 10,
             point,
+            columns: COLUMNS,
         };
         let _ = run_ranges(&plan, &[0..5, 4..6], Collect::default(), &mut |_| {});
     }
 
     #[test]
     fn rows_are_identical_for_any_thread_count() {
-        let models = [
-            model_by_name("rigid-vk").unwrap(),
-            model_by_name("rigid-wagner").unwrap(),
-        ];
+        let models = [VK, WAGNER];
         let plan = Plan {
             models: &models,
             n_points: 3000,
             point,
+            columns: COLUMNS,
         };
         let go = |threads| {
             let pool = rayon::ThreadPoolBuilder::new()

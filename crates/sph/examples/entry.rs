@@ -83,7 +83,9 @@ fn main() {
             let rigid = |t| {
                 let mut c = case.clone();
                 c.pitch_deg = 0.0;
-                run_rigid(&c, t).ok().and_then(|r| r.peak_g)
+                run_rigid(&c, t, &splash_models::SolverSettings::DEFAULT)
+                    .ok()
+                    .and_then(|r| r.peak_g)
             };
             match record {
                 Ok(r) => println!(

@@ -34,7 +34,7 @@ use crate::scene::{BodySpec, FluidBlock, Geometry, Motion, Scene, Tank};
 use crate::solver::Simulation;
 use splash_models::body::Footprints;
 use splash_models::rigid::{RigidProblem, Theory, rigid_peaks};
-use splash_models::{Body, Case, G0, SphSettings};
+use splash_models::{Body, Case, G0, SolverSettings, SphSettings};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// How the body moves through the water.
@@ -70,7 +70,7 @@ pub struct EntryParams {
     /// Water depth below the deepest keel position, in units of c_ref. Default 3.
     pub tank_depth: f64,
     /// End the window when von Karman's added mass reaches this multiple of the body mass;
-    /// `None` runs to the case's t_end. Default `Some(1.0)`. Unused at constant velocity.
+    /// `None` runs to `solver.t_end_s`. Default `Some(1.0)`. Unused at constant velocity.
     pub stop_mass_ratio: Option<f64>,
     /// Cut-off of the zero-phase Butterworth low-pass the loads are read through, Hz.
     /// Default 1000 ([`SphSettings::filter_cutoff_hz`], Challa's filter).
@@ -82,6 +82,9 @@ pub struct EntryParams {
     /// Half-beam of a wedge, or base radius of a cone that has none, m. Default `None`:
     /// 1.5 c_ref.
     pub half_beam_m: Option<f64>,
+    /// The study's `[solver]`: its `t_end_s` bounds the run, its `rtol` the rigid-body
+    /// quadratures that size the tank. Default [`SolverSettings::DEFAULT`].
+    pub solver: SolverSettings,
 }
 
 impl EntryParams {
@@ -118,6 +121,7 @@ impl Default for EntryParams {
             start_gap: 0.5,
             motion: EntryMotion::FreeDrop,
             half_beam_m: None,
+            solver: SolverSettings::DEFAULT,
         }
     }
 }
@@ -265,7 +269,7 @@ pub fn plan_entry(case: &Case, p: &EntryParams) -> Result<EntryPlan, SphError> {
     }
     let v0 = case.velocity_m_s;
     check_positive("velocity", v0)?;
-    let t_end = case.solver.t_end_s;
+    let t_end = p.solver.t_end_s;
     check_positive("t_end", t_end)?;
     let rho = case.water.density_kg_m3;
     check_positive("water density", rho)?;
@@ -317,8 +321,8 @@ pub fn plan_entry(case: &Case, p: &EntryParams) -> Result<EntryPlan, SphError> {
             let mut c0 = case.clone();
             c0.pitch_deg = 0.0;
             c0.mass_kg = Some(m);
-            let vk =
-                RigidProblem::new(&c0, Theory::VonKarman).map_err(|e| invalid(e.to_string()))?;
+            let vk = RigidProblem::new(&c0, Theory::VonKarman, &p.solver)
+                .map_err(|e| invalid(e.to_string()))?;
             let y_end = vk
                 .depth_at_end()
                 .map_err(|e| invalid(format!("sizing quadrature failed: {e}")))?;

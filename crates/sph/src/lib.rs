@@ -11,16 +11,16 @@
 //! measures the validation cases. No I/O anywhere.
 //!
 //! ```
-//! use splash_models::{Body, Case, Model};
+//! use splash_models::{Body, Case, Model, SolverSettings, SphSettings};
 //! use splash_sph::SphModel;
 //!
 //! let wedge = Body::Wedge { deadrise_rad: 30f64.to_radians(), length_m: 1.0 };
 //! let mut case = Case::new(wedge, 4.0);
 //! case.mass_kg = Some(40.0);
-//! case.solver.t_end_s = 0.005;
+//! let solver = SolverSettings { t_end_s: 0.005, ..SolverSettings::DEFAULT };
 //! // Very coarse, for a doctest (the default resolution is 20 particles per half-width).
-//! case.sph.resolution = 6.0;
-//! let record = SphModel::default().run(&case).expect("a coarse wedge drop");
+//! let sph = SphSettings { resolution: 6.0, ..SphSettings::default() };
+//! let record = SphModel::with_settings(&sph, &solver).run(&case).expect("a coarse wedge drop");
 //! assert!(record.peak_g.is_some_and(|g| g > 1.0 && g < 100.0));
 //! assert!(record.peak_pressure_pa.is_some() && record.p_cr_pa.is_none());
 //! ```

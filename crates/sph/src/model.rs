@@ -7,14 +7,15 @@
 
 use crate::entry::{EntryParams, simulate_entry};
 use crate::error::SphError;
-use splash_models::{Case, Model, Record, RunError};
+use crate::params::SoundSpeed;
+use splash_models::{Case, Model, Record, RunError, SolverSettings, SphSettings};
 
 /// The `sph` model, with the parameters every run of it uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SphModel {
-    /// Entry and solver parameters. Default: [`EntryParams::default`]. The resolution, the
-    /// filter cut-off and the sound-speed factor are each case's own (`Case::sph`, a study's
-    /// `[sph]` table): they replace these ([`EntryParams::with_settings`]).
+    /// Entry and solver parameters. Default: [`EntryParams::default`]. A study's `[sph]` and
+    /// `[solver]` tables set the resolution, filter cut-off, sound-speed factor and window
+    /// ([`SphModel::with_settings`]).
     pub params: EntryParams,
 }
 
@@ -22,6 +23,14 @@ impl SphModel {
     /// The model with the given parameters.
     pub fn new(params: EntryParams) -> SphModel {
         SphModel { params }
+    }
+
+    /// The model a study's `[sph]` and `[solver]` settings describe.
+    pub fn with_settings(sph: &SphSettings, solver: &SolverSettings) -> SphModel {
+        SphModel::new(EntryParams {
+            solver: *solver,
+            ..EntryParams::default().with_settings(sph)
+        })
     }
 }
 
@@ -40,7 +49,7 @@ impl Model for SphModel {
     }
 
     fn run(&self, case: &Case) -> Result<Record, RunError> {
-        let run = simulate_entry(case, &self.params.with_settings(&case.sph)).map_err(run_error)?;
+        let run = simulate_entry(case, &self.params).map_err(run_error)?;
         let s = run.summary;
         Ok(Record {
             peak_g: s.peak_g,
@@ -61,10 +70,13 @@ impl Model for SphModel {
     /// 5 m/s 1.8 s, a 0.1 m cylinder 2.5 s, a 0.1 m sphere 0.9 s, Challa's cone at 9.8 m/s
     /// 1.1 s, Bingman's 4 ft sphere 18 s. A study's `[sph] resolution` costs about its cube
     /// (relative to 20) on top: `studies/sph-wedge-pitch.toml` at 40 takes about 20 s a point.
-    fn cost_hint_s(&self, case: &Case) -> f64 {
+    fn cost_hint_s(&self, _case: &Case) -> f64 {
         // Particles grow as the resolution squared and steps as the resolution and the sound
         // speed: 3 s at the defaults.
-        let s = &case.sph;
-        3.0 * (s.resolution / 20.0).powi(3) * (s.sound_speed_factor / 10.0)
+        let factor = match self.params.sph.sound_speed {
+            SoundSpeed::Auto { factor } => factor,
+            SoundSpeed::Fixed { .. } => SphSettings::default().sound_speed_factor,
+        };
+        3.0 * (self.params.resolution / 20.0).powi(3) * (factor / 10.0)
     }
 }

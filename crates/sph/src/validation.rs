@@ -12,21 +12,21 @@
 //!   von Karman and Wagner forces of `splash_models::rigid::RigidProblem` and, for the
 //!   cylinder, Campbell & Weynberg's (1980) fit of their drop tests.
 //! - [`sphere_free_drop`]: a free drop refined three times, against `rigid-vk` and
-//!   `rigid-wagner`; on [`bingman_sphere`] also against Bingman's drop tests (Section V of
-//!   the seed, [`BingmanRigidPeak`]).
-//! - [`challa_drop`], [`challa_sensitivity`]: the drop tests of Challa et al. (2014) (the
-//!   seed), Tables 1 and 3 (experiment and LS-DYNA ALE, in `shared/data/challa_table*.csv`),
-//!   on the geometry of [`challa_body`], whose dimensions are the seed's text and Table 4's
+//!   `rigid-wagner`; on [`bingman_sphere`] also against Bingman's drop tests (Bingman 1967,
+//!   Section V, [`BingmanRigidPeak`]).
+//! - [`challa_drop`], [`challa_sensitivity`]: the drop tests of Challa et al. (2014,
+//!   *Rigid-Object Water-Entry Impact Dynamics*), Tables 1 and 3 (experiment and LS-DYNA ALE, in `data/published/challa_table*.csv`),
+//!   on the geometry of [`challa_body`], whose dimensions are the paper's text and Table 4's
 //!   spherical-bottom radius (eq. 9-13).
 //!
 //! The functions run on the current rayon pool (the tests and the report run them on one
 //! thread) and return plain structs of numbers; they do no I/O (the published tables are read
-//! by the caller, from [`shared_data_path`]).
+//! by the caller, from [`published_data_path`]).
 
 use crate::entry::{EntryMotion, EntryParams, EntryRun, simulate_entry};
 use crate::{FluidBlock, Geometry, Scene, Simulation, SphParams, Tank};
 use splash_models::rigid::{RigidProblem, Theory, run_rigid};
-use splash_models::{Body, Case};
+use splash_models::{Body, Case, SolverSettings};
 
 /// A case of `body` entering at `v0` m/s with a mass of `mass` kg (per metre for 2-D bodies).
 pub fn case(body: Body, v0: f64, mass: f64) -> Case {
@@ -248,17 +248,18 @@ impl Driven {
     /// 30 particles per reference half-width, every other setting the default), with the von
     /// Karman and Wagner problems at the same inputs.
     fn run(body: Body, depth_m: f64) -> Driven {
-        let mut case = case(body, ENTRY_SPEED_M_S, 10.0);
-        case.solver.t_end_s = depth_m / ENTRY_SPEED_M_S;
+        let case = case(body, ENTRY_SPEED_M_S, 10.0);
+        let solver = window(depth_m / ENTRY_SPEED_M_S);
         let p = EntryParams {
             resolution: 30.0,
             motion: EntryMotion::ConstantVelocity,
+            solver,
             ..EntryParams::default()
         };
         let run = simulate_entry(&case, &p).expect("constant-velocity entry");
         Driven {
-            von_karman: RigidProblem::new(&case, Theory::VonKarman).expect("vk"),
-            wagner: RigidProblem::new(&case, Theory::Wagner).expect("wagner"),
+            von_karman: RigidProblem::new(&case, Theory::VonKarman, &solver).expect("vk"),
+            wagner: RigidProblem::new(&case, Theory::Wagner, &solver).expect("wagner"),
             case,
             run,
         }
@@ -497,7 +498,7 @@ pub fn light_sphere() -> Case {
     case(Body::Sphere { radius_m: 0.1 }, 5.0, 2.0)
 }
 
-/// Bingman's drop-test sphere (`bingman-1967-water-impact-loads-on-structures.txt`, Section
+/// Bingman's drop-test sphere (Bingman 1967, *Water Impact Loads on Structures*, Section
 /// V and Table VIII): R = 24 in, W = 30 lb, V0 = 10 ft/s, in SI. Its rigid-body peak comes at
 /// y/R ~ 0.016, well inside the rigid models' flat-disc range, and was measured: the
 /// `rigid` row of `bingman_section_v_peaks.csv` ([`BingmanRigidPeak`]).
@@ -527,14 +528,14 @@ pub fn sphere_free_drop(c: &Case, refinements: &[f64]) -> SphereDrop {
         })
         .collect();
     SphereDrop {
-        rigid_vk_g: rigid_peak_g(c, Theory::VonKarman),
-        rigid_wagner_g: rigid_peak_g(c, Theory::Wagner),
+        rigid_vk_g: rigid_peak_g(c, Theory::VonKarman, &SolverSettings::DEFAULT),
+        rigid_wagner_g: rigid_peak_g(c, Theory::Wagner, &SolverSettings::DEFAULT),
         levels,
     }
 }
 
 /// The measured rigid-body-type peak of Bingman's drop tests ([`bingman_sphere`]): the row
-/// `rigid` of `bingman_section_v_peaks.csv`, with the spread the seed's Section V states
+/// `rigid` of `bingman_section_v_peaks.csv`, with the spread Bingman's Section V states
 /// beside it ("peak experimental values obtained from the data reduction ranged only from 16g
 /// to 20.8g", estimated at 0.002-0.003 s after contact).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -592,9 +593,10 @@ pub struct WedgeDropRun {
     pub rigid_wagner_g: f64,
 }
 
-/// The hull section of `studies/sph-wedge-pitch.toml`: a 25 deg wedge, 60 kg per metre.
-pub fn hull_section(v0: f64) -> Case {
-    let mut c = case(
+/// The hull section of `studies/sph-wedge-pitch.toml`: a 25 deg wedge, 60 kg per metre, over
+/// the study's 40 ms window.
+pub fn hull_section(v0: f64) -> (Case, SolverSettings) {
+    let c = case(
         Body::Wedge {
             deadrise_rad: 25f64.to_radians(),
             length_m: 1.0,
@@ -602,31 +604,39 @@ pub fn hull_section(v0: f64) -> Case {
         v0,
         60.0,
     );
-    c.solver.t_end_s = 0.04;
-    c
+    (c, window(0.04))
+}
+
+/// The default solver settings over a window of `t_end_s`.
+pub fn window(t_end_s: f64) -> SolverSettings {
+    SolverSettings {
+        t_end_s,
+        ..SolverSettings::DEFAULT
+    }
 }
 
 /// Free drop of the hull section at `v0`, `resolution` particles per reference half-width,
 /// loads read through a `cutoff_hz` filter; every other setting the default.
 pub fn wedge_free_drop(v0: f64, resolution: f64, cutoff_hz: f64) -> WedgeDropRun {
-    let c = hull_section(v0);
+    let (c, solver) = hull_section(v0);
     let p = EntryParams {
         resolution,
         filter_cutoff_hz: cutoff_hz,
+        solver,
         ..EntryParams::default()
     };
     WedgeDropRun {
         v0_m_s: v0,
         cutoff_hz,
         run: FreeDropRun::of(&c, &p),
-        rigid_vk_g: rigid_peak_g(&c, Theory::VonKarman),
-        rigid_wagner_g: rigid_peak_g(&c, Theory::Wagner),
+        rigid_vk_g: rigid_peak_g(&c, Theory::VonKarman, &solver),
+        rigid_wagner_g: rigid_peak_g(&c, Theory::Wagner, &solver),
     }
 }
 
 /// The peak deceleration of a rigid model, g.
-fn rigid_peak_g(c: &Case, theory: Theory) -> f64 {
-    run_rigid(c, theory)
+fn rigid_peak_g(c: &Case, theory: Theory, solver: &SolverSettings) -> f64 {
+    run_rigid(c, theory, solver)
         .expect("rigid model")
         .peak_g
         .expect("peak")
@@ -635,8 +645,8 @@ fn rigid_peak_g(c: &Case, theory: Theory) -> f64 {
 // ---------------------------------------------------------------------------------------------
 // Challa et al. (2014).
 
-/// The water-landing object of Challa et al. (2014), as read from the seed (its Fig. 1 is not
-/// in the OCR text; every dimension it gives): a 338.5 mm base diameter (stated twice as a
+/// The water-landing object of Challa et al. (2014), as read from the paper (its Fig. 1 is not
+/// in the text available here; every dimension it gives): a 338.5 mm base diameter (stated twice as a
 /// diameter; Table 4 and the discussion call it a radius, but a 5 mm FRP skin at
 /// 1764.5 kg/m^3 over a 338.5 mm-radius body would weigh about 7.4 kg, over the
 /// 338.5 mm-diameter one about 2.7 kg: the 2.03 kg fits the diameter), a 271.6 mm height, and
@@ -662,10 +672,11 @@ fn challa_cone(nose_radius_m: f64) -> Body {
 pub const CHALLA_TABLES: [(f64, &str); 2] =
     [(2.03, "challa_table1.csv"), (3.5, "challa_table3.csv")];
 
-/// Where the repository keeps the published table `name` (`shared/data/`: the files of
-/// [`CHALLA_TABLES`], `bingman_section_v_peaks.csv`); the caller reads it.
-pub fn shared_data_path(name: &str) -> String {
-    format!("{}/../../../shared/data/{name}", env!("CARGO_MANIFEST_DIR"))
+/// Where the repository keeps the published table `name` (`data/published/`, whose README
+/// cites each source: the files of [`CHALLA_TABLES`], `bingman_section_v_peaks.csv`); the
+/// caller reads it.
+pub fn published_data_path(name: &str) -> String {
+    format!("{}/../../data/published/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
 /// One row of a Challa table ([`challa_table`]).
@@ -723,8 +734,8 @@ pub fn challa_drop(row: ChallaRow) -> ChallaDrop {
     ChallaDrop {
         row,
         sph_g: run.summary.peak_g.expect("free drop"),
-        rigid_vk_g: rigid_peak_g(&c, Theory::VonKarman),
-        rigid_wagner_g: rigid_peak_g(&c, Theory::Wagner),
+        rigid_vk_g: rigid_peak_g(&c, Theory::VonKarman, &SolverSettings::DEFAULT),
+        rigid_wagner_g: rigid_peak_g(&c, Theory::Wagner, &SolverSettings::DEFAULT),
     }
 }
 
@@ -772,13 +783,18 @@ pub fn challa_sensitivity() -> ChallaSensitivity {
     let filter_100_hz_g = with_cutoff(100.0);
     let mut sharp = c.clone();
     sharp.body = challa_cone(0.0);
-    sharp.solver.t_end_s = 0.04;
     ChallaSensitivity {
         base_g: pk(&base),
         base_t_peak_s: base.summary.t_peak_s,
         fine_g: pk(&fine),
         filter_300_hz_g,
         filter_100_hz_g,
-        sharp_cone_g: pk(&run(&sharp, EntryParams::default())),
+        sharp_cone_g: pk(&run(
+            &sharp,
+            EntryParams {
+                solver: window(0.04),
+                ..EntryParams::default()
+            },
+        )),
     }
 }

@@ -6,7 +6,7 @@
 //! `cargo test --release -p splash-sph -- --ignored --nocapture` runs them and prints the
 //! numbers each one checks.
 
-use splash_models::{Body, Case, G0, Model, RunError};
+use splash_models::{Body, Case, G0, Model, RunError, SolverSettings, SphSettings};
 use splash_sph::entry::{EntryParams, EntryRun, simulate_entry};
 use splash_sph::validation::{self, ForceBand, MARTIN_MOYCE, PYSPH_FRONT, case};
 use splash_sph::{Geometry, SphModel};
@@ -61,12 +61,12 @@ fn free_drop_without_weight_is_invalid() {
     }
 }
 
-/// A study's `[sph]` settings (`Case::sph`) are what the registry model runs with: the
-/// resolution sets the spacing, the sound-speed factor the sound speed, and the filter
-/// cut-off the one the loads are read through.
+/// A study's `[sph]` settings are what the model is built with: the resolution sets the
+/// spacing, the sound-speed factor the sound speed, and the filter cut-off the one the loads
+/// are read through.
 #[test]
-fn case_settings_reach_the_model() {
-    let mut c = case(
+fn study_settings_reach_the_model() {
+    let c = case(
         Body::Wedge {
             deadrise_rad: 30f64.to_radians(),
             length_m: 1.0,
@@ -74,34 +74,38 @@ fn case_settings_reach_the_model() {
         4.0,
         40.0,
     );
-    c.solver.t_end_s = 0.005;
-    c.sph.resolution = 6.0;
-    let plan = |c: &Case| {
-        splash_sph::entry::plan_entry(c, &EntryParams::default().with_settings(&c.sph))
+    let solver = validation::window(0.005);
+    let coarse = SphSettings {
+        resolution: 6.0,
+        ..SphSettings::default()
+    };
+    let plan = |s: &SphSettings| {
+        splash_sph::entry::plan_entry(&c, &SphModel::with_settings(s, &solver).params)
             .expect("plan")
     };
-    let (coarse, mut fine, mut stiff) = (c.clone(), c.clone(), c.clone());
-    fine.sph.resolution = 12.0;
-    stiff.sph.sound_speed_factor = 20.0;
+    let (mut fine, mut stiff) = (coarse, coarse);
+    fine.resolution = 12.0;
+    stiff.sound_speed_factor = 20.0;
     assert!((plan(&coarse).scene.dx / plan(&fine).scene.dx - 2.0).abs() < 1e-12);
     assert!((plan(&stiff).sound_speed_m_s / plan(&coarse).sound_speed_m_s - 2.0).abs() < 1e-12);
-    let peak = |c: &Case| {
-        SphModel::default()
-            .run(c)
+    let peak = |s: &SphSettings| {
+        SphModel::with_settings(s, &solver)
+            .run(&c)
             .expect("run")
             .peak_g
             .expect("peak")
     };
-    let mut smooth = c.clone();
-    smooth.sph.filter_cutoff_hz = 100.0;
+    let mut smooth = coarse;
+    smooth.filter_cutoff_hz = 100.0;
     let direct = EntryParams {
         resolution: 6.0,
         filter_cutoff_hz: 100.0,
+        solver,
         ..EntryParams::default()
     };
     let p100 = simulate_entry(&c, &direct).expect("run").summary.peak_g;
     assert_eq!(Some(peak(&smooth)), p100);
-    assert_ne!(Some(peak(&c)), p100);
+    assert_ne!(Some(peak(&coarse)), p100);
 }
 
 /// The tank is sized for the contact's pressure wave to come back from its floor and walls
@@ -111,16 +115,21 @@ fn case_settings_reach_the_model() {
 #[test]
 fn the_tank_echo_comes_after_the_peak() {
     let sphere = case(Body::Sphere { radius_m: 0.1 }, 5.0, 2.0);
-    for c in [
+    for (c, solver) in [
         validation::hull_section(3.0),
         validation::hull_section(5.0),
-        sphere,
+        (sphere, SolverSettings::DEFAULT),
     ] {
-        let plan = splash_sph::entry::plan_entry(&c, &EntryParams::default()).expect("plan");
-        let t_vk = splash_models::rigid::run_rigid(&c, splash_models::rigid::Theory::VonKarman)
-            .expect("rigid-vk")
-            .t_peak_s
-            .expect("peak");
+        let params = EntryParams {
+            solver,
+            ..EntryParams::default()
+        };
+        let plan = splash_sph::entry::plan_entry(&c, &params).expect("plan");
+        let t_vk =
+            splash_models::rigid::run_rigid(&c, splash_models::rigid::Theory::VonKarman, &solver)
+                .expect("rigid-vk")
+                .t_peak_s
+                .expect("peak");
         let tank = &plan.scene.tank;
         let reach = (-tank.z_bottom).min(tank.x_max);
         assert!(
@@ -145,7 +154,8 @@ fn the_tank_echo_comes_after_the_peak() {
 fn blow_up_is_reported_as_diverged() {
     let mut p = EntryParams::default();
     p.sph.cfl = 3.0;
-    let mut c = case(
+    p.resolution = 8.0;
+    let c = case(
         Body::Wedge {
             deadrise_rad: 20f64.to_radians(),
             length_m: 1.0,
@@ -153,7 +163,6 @@ fn blow_up_is_reported_as_diverged() {
         10.0,
         50.0,
     );
-    c.sph.resolution = 8.0;
     match SphModel::new(p).run(&c) {
         Err(RunError::Diverged(m)) => {
             println!("{m}");
@@ -170,6 +179,7 @@ fn blow_up_is_reported_as_diverged() {
 fn results_are_bit_identical_on_one_and_two_threads() {
     let p = EntryParams {
         resolution: 10.0,
+        solver: validation::window(0.004),
         ..EntryParams::default()
     };
     let mut wedge = case(
@@ -181,9 +191,7 @@ fn results_are_bit_identical_on_one_and_two_threads() {
         40.0,
     );
     wedge.pitch_deg = 10.0;
-    wedge.solver.t_end_s = 0.004;
-    let mut sphere = case(Body::Sphere { radius_m: 0.1 }, 4.0, 2.0);
-    sphere.solver.t_end_s = 0.004;
+    let sphere = case(Body::Sphere { radius_m: 0.1 }, 4.0, 2.0);
     for c in [wedge, sphere] {
         let run = |threads: usize| {
             rayon::ThreadPoolBuilder::new()
@@ -430,7 +438,7 @@ fn sphere_free_drop_between_rigid_models_and_converging() {
 }
 
 /// Bingman's drop tests of a 4 ft sphere ([`validation::bingman_sphere`]: R = 24 in, 30 lb,
-/// 10 ft/s; `bingman-1967-water-impact-loads-on-structures.txt`, Section V): the rigid-body-
+/// 10 ft/s; Bingman 1967, *Water Impact Loads on Structures*, Section V): the rigid-body-
 /// type peak averaged over drops 4-6 is 18.1 g (`bingman_section_v_peaks.csv`, row `rigid`),
 /// single drops 16-20.8 g, at 2-3 ms after contact; Bingman's rigid theory gave 14.38 g
 /// (Table VIII, row R 2 ft, 10 ft/s, 30 lb). The free drop at k = 1, 2, 4 (10 k particles per
@@ -446,7 +454,7 @@ fn sphere_free_drop_between_rigid_models_and_converging() {
 #[test]
 #[ignore = "long: ~3 min in release"]
 fn bingman_sphere_against_the_drop_tests() {
-    let path = validation::shared_data_path("bingman_section_v_peaks.csv");
+    let path = validation::published_data_path("bingman_section_v_peaks.csv");
     let csv = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let x = validation::BingmanRigidPeak::from_csv(&csv).expect("row `rigid`");
     let c = validation::bingman_sphere();
@@ -535,8 +543,8 @@ fn hull_section_free_drop_between_rigid_models() {
 
 /// Challa et al. (2014), Tables 1 and 3: drop tests of the water-landing object (2.03 kg and
 /// 3.5 kg, 4.4-9.8 m/s, vertical entry), experiment and LS-DYNA ALE columns from
-/// `data/challa_table*.csv`, at the default (coarse) settings ([`validation::challa_drop`];
-/// the geometry, read from the seed, is [`validation::challa_body`]).
+/// `data/published/challa_table*.csv`, at the default (coarse) settings ([`validation::challa_drop`];
+/// the geometry, read from the paper, is [`validation::challa_body`]).
 ///
 /// Checked: every run finishes, the peak rises with velocity in each series and falls with
 /// weight at the same velocity, it lies between `rigid-vk` and `rigid-wagner` on this
@@ -552,7 +560,7 @@ fn challa_drop_tests() {
     let mut by_mass = Vec::new();
     let mut ratios = Vec::new();
     for (mass, name) in validation::CHALLA_TABLES {
-        let path = validation::shared_data_path(name);
+        let path = validation::published_data_path(name);
         let csv = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
         let mut series = Vec::new();
         for row in validation::challa_table(mass, &csv) {

@@ -11,7 +11,9 @@
 use statrs::distribution::{ContinuousCDF, Normal};
 
 use crate::error::{KeyPath, StudyError};
-use crate::params::{N_SLOTS, Slot, Varied};
+use splash_core::{Input, N_INPUTS};
+
+use crate::params::Varied;
 use crate::reader::{Field, Table};
 
 /// Cholesky pivots (the ratio of successive leading minors) at or below this are taken as
@@ -25,7 +27,7 @@ pub(crate) struct Copula {
     /// Design-dimension positions of the inputs, in the matrix's order.
     members: Vec<usize>,
     /// Whether each design dimension is one of `members`.
-    member: [bool; N_SLOTS],
+    member: [bool; N_INPUTS],
     /// L, lower triangular, row after row (k x k).
     factor: Vec<f64>,
 }
@@ -33,7 +35,7 @@ pub(crate) struct Copula {
 impl Copula {
     /// Parse `[design.correlation]` against the study's varied inputs (in design-dimension
     /// order, with where each was given).
-    pub fn parse(table: &Table, varied: &[(Slot, Varied, KeyPath)]) -> Result<Copula, StudyError> {
+    pub fn parse(table: &Table, varied: &[(Input, Varied, KeyPath)]) -> Result<Copula, StudyError> {
         table.only(&["inputs", "matrix"], " in [design.correlation]")?;
         let inputs_field = table.get("inputs").ok_or_else(|| {
             table.missing(
@@ -108,7 +110,7 @@ impl Copula {
                 names[..minor].join(", ")
             ))
         })?;
-        let mut member = [false; N_SLOTS];
+        let mut member = [false; N_INPUTS];
         for &m in &members {
             member[m] = true;
         }
@@ -129,7 +131,7 @@ impl Copula {
     pub fn scores(&self, u: &[f64], z: &mut [f64]) {
         let normal = Normal::standard();
         let k = self.members.len();
-        let mut white = [0.0; N_SLOTS];
+        let mut white = [0.0; N_INPUTS];
         for (w, &pos) in white.iter_mut().zip(&self.members) {
             *w = normal.inverse_cdf(u[pos]);
         }
@@ -145,15 +147,15 @@ impl Copula {
 fn resolve(
     item: &Field,
     name: &str,
-    varied: &[(Slot, Varied, KeyPath)],
+    varied: &[(Input, Varied, KeyPath)],
 ) -> Result<usize, StudyError> {
-    let slot = Slot::ALL
+    let slot = Input::ALL
         .into_iter()
-        .find(|s| name == s.key() || name == format!("{}.{}", s.table(), s.key()))
+        .find(|s| name == s.key() || name == s.spec().path())
         .ok_or_else(|| {
             item.err(format!(
                 "unknown input \"{name}\" (inputs: {})",
-                Slot::ALL.map(|s| s.key()).join(", ")
+                Input::ALL.map(|s| s.key()).join(", ")
             ))
         })?;
     let Some(pos) = varied.iter().position(|v| v.0 == slot) else {

@@ -24,11 +24,13 @@ use std::sync::{Arc, OnceLock};
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use splash_models::Case;
+use splash_core::Case;
 
 use crate::copula::Copula;
 use crate::optimise;
-use crate::params::{Levels, N_SLOTS, Slot, Varied};
+use splash_core::{Input, N_INPUTS};
+
+use crate::params::{Levels, Varied};
 use crate::saltelli::{self, SaltelliLayout};
 use crate::sobol::{Sobol, mix};
 
@@ -48,7 +50,7 @@ const SOBOL_STREAM: u64 = u64::MAX - 1;
 const OPTIMISE_STREAMS: u64 = 0xFFFF_0000_0000_0000;
 
 // A saltelli design over every slot reads two Sobol dimensions per slot.
-const _: () = assert!(crate::sobol::DIMS >= 2 * N_SLOTS);
+const _: () = assert!(crate::sobol::DIMS >= 2 * N_INPUTS);
 
 /// Mixing rounds of the permutation. One round already passes the correlation test below;
 /// four cost a few nanoseconds and leave margin against structure a pairwise correlation
@@ -60,12 +62,12 @@ const ROUNDS: usize = 4;
 pub(crate) enum Design {
     Grid {
         n: u64,
-        dims: Vec<(Slot, Levels)>,
+        dims: Vec<(Input, Levels)>,
     },
     Random(Random),
     List {
         n: u64,
-        columns: Vec<Slot>,
+        columns: Vec<Input>,
         rows: Vec<f64>,
     },
 }
@@ -79,7 +81,7 @@ pub(crate) struct Random {
     samples: u64,
     method: Method,
     stream: Stream,
-    dims: Vec<(Slot, Varied)>,
+    dims: Vec<(Input, Varied)>,
     copula: Option<Copula>,
 }
 
@@ -129,7 +131,7 @@ impl fmt::Debug for Table {
 
 impl Design {
     /// A full factorial design, or `None` if it has more than `max` points.
-    pub fn grid(dims: Vec<(Slot, Levels)>, max: u64) -> Option<Design> {
+    pub fn grid(dims: Vec<(Input, Levels)>, max: u64) -> Option<Design> {
         let n = dims.iter().try_fold(1u64, |n, (_, levels)| {
             n.checked_mul(levels.len()).filter(|&n| n <= max)
         })?;
@@ -144,7 +146,7 @@ impl Design {
         kind: Kind,
         seed: u64,
         samples: u64,
-        dims: Vec<(Slot, Varied)>,
+        dims: Vec<(Input, Varied)>,
         copula: Option<Copula>,
     ) -> Design {
         let stream = Stream::new(seed);
@@ -178,7 +180,7 @@ impl Design {
     }
 
     /// `rows` holds `columns.len()` values per point, row after row.
-    pub fn list(columns: Vec<Slot>, rows: Vec<f64>) -> Design {
+    pub fn list(columns: Vec<Input>, rows: Vec<f64>) -> Design {
         let n = (rows.len() / columns.len().max(1)) as u64;
         Design::List { n, columns, rows }
     }
@@ -262,7 +264,7 @@ impl Design {
         let Design::Random(r) = self else {
             return None;
         };
-        let order = Slot::ALL.map(|s| s.key()).join(", ");
+        let order = Input::ALL.map(|s| s.key()).join(", ");
         let chacha = format!(
             "ChaCha8 keyed by the seed (8 bytes little-endian, zero-padded to 32); stream = point index; \
              u64 word pair (2d, 2d+1) -> uniform of input d in the order {order}"
@@ -308,7 +310,7 @@ impl Design {
 
     /// The interval `slot` takes over the design: `Ok(None)` when the design does not vary it,
     /// `Err(dist name)` when it follows an unbounded distribution.
-    pub fn support(&self, slot: Slot) -> Result<Option<(f64, f64)>, &'static str> {
+    pub fn support(&self, slot: Input) -> Result<Option<(f64, f64)>, &'static str> {
         match self {
             Design::Grid { dims, .. } => {
                 Ok(dims.iter().find(|d| d.0 == slot).map(|d| d.1.bounds()))
@@ -362,9 +364,9 @@ impl Design {
 impl Random {
     fn apply(&self, index: u64, case: &mut Case) {
         let d = self.dims.len();
-        let mut u = [0.0; N_SLOTS];
+        let mut u = [0.0; N_INPUTS];
         self.uniforms(index, &mut u[..d]);
-        let mut z = [0.0; N_SLOTS];
+        let mut z = [0.0; N_INPUTS];
         if let Some(copula) = &self.copula {
             copula.scores(&u[..d], &mut z[..d]);
         }
@@ -470,19 +472,19 @@ impl Stream {
 
     /// Point `index`'s uniform for every slot, each in (0, 1). One ChaCha8 refill (four
     /// blocks, 64 words) covers the 46 words of all 23 slots.
-    fn uniforms(&self, index: u64) -> [f64; N_SLOTS] {
+    fn uniforms(&self, index: u64) -> [f64; N_INPUTS] {
         let mut rng = ChaCha8Rng::from_seed(self.key);
         rng.set_stream(index);
-        let mut u = [0.0; N_SLOTS];
+        let mut u = [0.0; N_INPUTS];
         for x in &mut u {
             *x = open01(rng.next_u64());
         }
         u
     }
 
-    fn permutation_keys(&self) -> [[u64; ROUNDS]; N_SLOTS] {
+    fn permutation_keys(&self) -> [[u64; ROUNDS]; N_INPUTS] {
         let mut rng = self.rng(KEY_STREAM);
-        let mut keys = [[0; ROUNDS]; N_SLOTS];
+        let mut keys = [[0; ROUNDS]; N_INPUTS];
         for key in keys.iter_mut().flatten() {
             *key = rng.next_u64();
         }
@@ -560,9 +562,9 @@ impl Permutation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use splash_models::{Body, Property};
+    use splash_core::Body;
 
-    fn lhs(seed: u64, n: u64, dims: Vec<(Slot, Varied)>) -> Design {
+    fn lhs(seed: u64, n: u64, dims: Vec<(Input, Varied)>) -> Design {
         let kind = Kind::Lhs {
             batch: None,
             optimise: false,
@@ -570,33 +572,26 @@ mod tests {
         Design::random(kind, seed, n, dims, None)
     }
 
-    fn mc(seed: u64, n: u64, dims: Vec<(Slot, Varied)>) -> Design {
+    fn mc(seed: u64, n: u64, dims: Vec<(Input, Varied)>) -> Design {
         Design::random(Kind::Mc, seed, n, dims, None)
     }
 
-    fn unit_dims(slots: &[Slot]) -> Vec<(Slot, Varied)> {
+    fn unit_dims(slots: &[Input]) -> Vec<(Input, Varied)> {
         slots
             .iter()
             .map(|&s| (s, Varied::Range { min: 0.0, max: 1.0 }))
             .collect()
     }
 
-    fn get(case: &Case, slot: Slot) -> f64 {
-        match slot {
-            Slot::Velocity => case.velocity_m_s,
-            Slot::Pitch => case.pitch_deg,
-            Slot::Damping => case.damping_ratio,
-            Slot::VmConstant => case.vm_constant,
-            Slot::Prop(p) => case.property(p).unwrap(),
-            Slot::Weight | Slot::Gauge => unreachable!("not used in these tests"),
-        }
+    fn get(case: &Case, slot: Input) -> f64 {
+        case.get(slot).unwrap()
     }
 
-    const SLOTS: [Slot; 4] = [
-        Slot::Velocity,
-        Slot::Damping,
-        Slot::VmConstant,
-        Slot::Prop(Property::WaterDensity),
+    const SLOTS: [Input; 4] = [
+        Input::Velocity,
+        Input::Damping,
+        Input::VmConstant,
+        Input::WaterDensity,
     ];
 
     fn points(design: &Design) -> Vec<Vec<f64>> {
@@ -604,7 +599,7 @@ mod tests {
     }
 
     /// The values of `slots` at every point of `design`.
-    fn points_of(design: &Design, slots: &[Slot]) -> Vec<Vec<f64>> {
+    fn points_of(design: &Design, slots: &[Input]) -> Vec<Vec<f64>> {
         (0..design.n_points())
             .map(|i| {
                 let mut case = Case::new(Body::Sphere { radius_m: 1.0 }, 0.0);
@@ -710,9 +705,9 @@ mod tests {
     #[test]
     fn grid_varies_the_last_slot_fastest() {
         let dims = vec![
-            (Slot::Velocity, Levels::List(vec![1.0, 2.0])),
+            (Input::Velocity, Levels::List(vec![1.0, 2.0])),
             (
-                Slot::Damping,
+                Input::Damping,
                 Levels::Steps {
                     min: 0.0,
                     max: 0.2,
@@ -738,20 +733,16 @@ mod tests {
         assert!(Design::grid(dims, 5).is_none());
     }
 
-    /// The analytic inputs x1..x6: six unit-interval slots, the last eight of `Slot::ALL`
+    /// The analytic inputs x1..x6: six unit-interval slots, the last eight of `Input::ALL`
     /// being x1..x8.
-    const XS: &[Slot] = Slot::ALL.split_at(N_SLOTS - 8).1.split_at(6).0;
+    const XS: &[Input] = Input::ALL.split_at(N_INPUTS - 8).1.split_at(6).0;
 
     #[test]
     fn xs_are_the_analytic_inputs() {
-        assert!(
-            XS.iter()
-                .enumerate()
-                .all(|(k, &s)| s == Slot::Prop(Property::X(k as u8)))
-        );
+        assert!(XS.iter().enumerate().all(|(k, &s)| s == Input::x(k)));
     }
 
-    fn design(kind: Kind, seed: u64, n: u64, slots: &[Slot]) -> Design {
+    fn design(kind: Kind, seed: u64, n: u64, slots: &[Input]) -> Design {
         Design::random(kind, seed, n, unit_dims(slots), None)
     }
 

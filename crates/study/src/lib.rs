@@ -15,12 +15,12 @@ mod error;
 mod list;
 mod optimise;
 mod params;
+mod parse;
 mod reader;
 mod saltelli;
 mod sobol;
 mod study;
 pub mod surrogate_file;
-mod units;
 
 pub use error::StudyError;
 pub use saltelli::{SaltelliBlock, SaltelliLayout};

@@ -9,18 +9,20 @@
 use std::path::Path;
 
 use crate::error::StudyError;
-use crate::params::Slot;
-use crate::units::{Quantity, wrong_unit};
+use splash_core::Input;
+
+use crate::params::Quant;
+use splash_core::units::{Quantity, wrong_unit};
 
 /// The parsed file: the slot of each column, and the values (canonical units) row after row.
 #[derive(Debug)]
 pub(crate) struct ListFile {
-    pub columns: Vec<Slot>,
+    pub columns: Vec<Input>,
     pub rows: Vec<f64>,
 }
 
 struct Column {
-    slot: Slot,
+    slot: Input,
     factor: f64,
     /// The unit the cells are written in, for messages.
     unit: &'static str,
@@ -32,7 +34,7 @@ struct Column {
 pub(crate) fn parse(
     file: &Path,
     text: &str,
-    usable: impl Fn(Slot) -> Result<(), String>,
+    usable: impl Fn(Input) -> Result<(), String>,
 ) -> Result<ListFile, StudyError> {
     let mut lines = text
         .lines()
@@ -98,10 +100,10 @@ pub(crate) fn parse(
                 return Err(bad(format!(
                     "{cell} {} overflows double precision in {}",
                     column.unit,
-                    column.slot.quant().quantity.canonical_unit()
+                    Quant::of(column.slot).quantity.canonical_unit()
                 )));
             }
-            let quant = column.slot.quant();
+            let quant = Quant::of(column.slot);
             if !quant.bounds.contains(value) {
                 let shown = if column.unit.is_empty() {
                     cell.to_string()
@@ -120,14 +122,14 @@ pub(crate) fn parse(
 }
 
 fn parse_header(cell: &str) -> Result<Column, String> {
-    let column = |slot: Slot, factor: f64, unit: &'static str| Column {
+    let column = |slot: Input, factor: f64, unit: &'static str| Column {
         slot,
         factor,
         unit,
         header: cell.to_owned(),
     };
-    if let Some(&slot) = Slot::ALL.iter().find(|s| s.column() == cell) {
-        return Ok(column(slot, 1.0, slot.quant().quantity.canonical_unit()));
+    if let Some(&slot) = Input::ALL.iter().find(|s| s.column() == cell) {
+        return Ok(column(slot, 1.0, Quant::of(slot).quantity.canonical_unit()));
     }
     let (name, unit) = match cell.split_once('[') {
         Some((name, rest)) => match rest.strip_suffix(']') {
@@ -143,12 +145,12 @@ fn parse_header(cell: &str) -> Result<Column, String> {
         },
         None => (cell, None),
     };
-    let slot = Slot::ALL
+    let slot = Input::ALL
         .iter()
         .copied()
-        .find(|s| s.key() == name || format!("{}.{}", s.table(), s.key()) == name)
+        .find(|s| s.key() == name || s.spec().path() == name)
         .ok_or_else(|| unknown_header(cell))?;
-    let quantity = slot.quant().quantity;
+    let quantity = Quant::of(slot).quantity;
     match (unit, quantity) {
         (None, Quantity::Dimensionless) => Ok(column(slot, 1.0, "")),
         (None, q) => Err(format!(
@@ -167,8 +169,8 @@ fn parse_header(cell: &str) -> Result<Column, String> {
 }
 
 fn unknown_header(cell: &str) -> String {
-    let si: Vec<&str> = Slot::ALL.iter().map(|s| s.column()).collect();
-    let names: Vec<&str> = Slot::ALL.iter().map(|s| s.key()).collect();
+    let si: Vec<&str> = Input::ALL.iter().map(|s| s.column()).collect();
+    let names: Vec<&str> = Input::ALL.iter().map(|s| s.key()).collect();
     format!(
         "unknown column \"{cell}\" (allowed: an SI column name, one of {}; or \"name [unit]\" with name one of {})",
         si.join(", "),
@@ -180,7 +182,7 @@ fn unknown_header(cell: &str) -> String {
 mod tests {
     use super::*;
 
-    fn any(_: Slot) -> Result<(), String> {
+    fn any(_: Input) -> Result<(), String> {
         Ok(())
     }
 

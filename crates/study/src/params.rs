@@ -1,61 +1,22 @@
-//! One study quantity at a time: the 23 slots a design can vary (the six design variables,
-//! the nine body, shell and water properties, and the analytic inputs x1..x8), their units and
-//! allowed ranges, and the parameter spec parsed from a TOML value: a fixed value, a list of
-//! levels, a min/max range (with `steps`: equally spaced levels), or a distribution.
+//! One study quantity at a time: the parameter spec of an input (the core's input table says
+//! which inputs there are, their units and allowed ranges) parsed from a TOML value: a fixed
+//! value, a list of levels, a min/max range (with `steps`: equally spaced levels), or a
+//! distribution.
 
-use splash_models::{Body, Case, Property};
+use splash_core::Input;
+use splash_core::units::{Quantity, parse_quantity};
 use toml::Value;
+
+pub(crate) use splash_core::Bounds;
 
 use crate::dist::{DIST_NAMES, Dist, TruncNormal};
 use crate::error::StudyError;
 use crate::reader::{Field, Table};
-use crate::units::{Quantity, parse_quantity};
 
 /// The most design points a study may have, and so the largest `samples` or `steps`: far
 /// beyond the 10^8 of the largest overnight sweep, so that a typo (an extra three zeros too
 /// many) is caught before any run starts.
 pub(crate) const MAX_POINTS: u64 = 10_000_000_000;
-
-/// The values a quantity may take.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Bounds {
-    Positive,
-    NonNegative,
-    Open(f64, f64),
-    ClosedOpen(f64, f64),
-    OpenClosed(f64, f64),
-    /// Any finite value (the analytic inputs `x1`..`x8`).
-    Finite,
-}
-
-impl Bounds {
-    pub fn contains(self, x: f64) -> bool {
-        match self {
-            Bounds::Positive => x > 0.0,
-            Bounds::NonNegative => x >= 0.0,
-            Bounds::Open(lo, hi) => lo < x && x < hi,
-            Bounds::ClosedOpen(lo, hi) => lo <= x && x < hi,
-            Bounds::OpenClosed(lo, hi) => lo < x && x <= hi,
-            Bounds::Finite => x.is_finite(),
-        }
-    }
-
-    fn describe(self, unit: &str) -> String {
-        let unit = if unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {unit}")
-        };
-        match self {
-            Bounds::Positive => "> 0".to_owned(),
-            Bounds::NonNegative => ">= 0".to_owned(),
-            Bounds::Open(lo, hi) => format!("> {lo} and < {hi}{unit}"),
-            Bounds::ClosedOpen(lo, hi) => format!(">= {lo} and < {hi}{unit}"),
-            Bounds::OpenClosed(lo, hi) => format!("> {lo} and <= {hi}{unit}"),
-            Bounds::Finite => "finite".to_owned(),
-        }
-    }
-}
 
 /// What a key holds: its name in messages, its kind of quantity, and its allowed values.
 #[derive(Clone, Copy, Debug)]
@@ -74,6 +35,12 @@ impl Quant {
         }
     }
 
+    /// What an input's key holds, from the input table.
+    pub fn of(input: Input) -> Quant {
+        let spec = input.spec();
+        Quant::new(spec.key, spec.quantity, spec.bounds)
+    }
+
     /// "-5 ft/s is out of range: velocity must be > 0".
     pub fn out_of_range(&self, shown: &str) -> String {
         format!(
@@ -81,192 +48,6 @@ impl Quant {
             self.name,
             self.bounds.describe(self.quantity.canonical_unit())
         )
-    }
-}
-
-/// A quantity a design point may vary, in the canonical order: design variables first (the
-/// order of the SPEC's input table), then properties in `Property::ALL` order. A grid's first
-/// slot varies slowest, and a random design draws slot d's uniform from word pair d.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Slot {
-    Velocity,
-    Pitch,
-    Weight,
-    Gauge,
-    Damping,
-    VmConstant,
-    Prop(Property),
-}
-
-pub(crate) const N_SLOTS: usize = 6 + Property::ALL.len();
-
-impl Slot {
-    pub const ALL: [Slot; N_SLOTS] = [
-        Slot::Velocity,
-        Slot::Pitch,
-        Slot::Weight,
-        Slot::Gauge,
-        Slot::Damping,
-        Slot::VmConstant,
-        Slot::Prop(Property::Radius),
-        Slot::Prop(Property::BaseRadius),
-        Slot::Prop(Property::Deadrise),
-        Slot::Prop(Property::NoseRadius),
-        Slot::Prop(Property::Length),
-        Slot::Prop(Property::YoungsModulus),
-        Slot::Prop(Property::Poisson),
-        Slot::Prop(Property::WaterDensity),
-        Slot::Prop(Property::SoundSpeed),
-        Slot::Prop(Property::X(0)),
-        Slot::Prop(Property::X(1)),
-        Slot::Prop(Property::X(2)),
-        Slot::Prop(Property::X(3)),
-        Slot::Prop(Property::X(4)),
-        Slot::Prop(Property::X(5)),
-        Slot::Prop(Property::X(6)),
-        Slot::Prop(Property::X(7)),
-    ];
-
-    /// Position in `Slot::ALL`.
-    /// The fixed property this slot varies, for the property slots.
-    pub fn property(self) -> Option<Property> {
-        match self {
-            Slot::Prop(p) => Some(p),
-            _ => None,
-        }
-    }
-
-    pub fn index(self) -> usize {
-        match self {
-            Slot::Velocity => 0,
-            Slot::Pitch => 1,
-            Slot::Weight => 2,
-            Slot::Gauge => 3,
-            Slot::Damping => 4,
-            Slot::VmConstant => 5,
-            Slot::Prop(p) => {
-                6 + match p {
-                    Property::Radius => 0,
-                    Property::BaseRadius => 1,
-                    Property::Deadrise => 2,
-                    Property::NoseRadius => 3,
-                    Property::Length => 4,
-                    Property::YoungsModulus => 5,
-                    Property::Poisson => 6,
-                    Property::WaterDensity => 7,
-                    Property::SoundSpeed => 8,
-                    Property::X(k) => 9 + k as usize,
-                }
-            }
-        }
-    }
-
-    /// The study-file table the slot's key lives in.
-    pub fn table(self) -> &'static str {
-        match self {
-            Slot::Prop(Property::YoungsModulus | Property::Poisson) => "shell",
-            Slot::Prop(Property::WaterDensity | Property::SoundSpeed) => "water",
-            Slot::Prop(Property::X(_)) => "parameters",
-            Slot::Prop(_) => "body",
-            _ => "parameters",
-        }
-    }
-
-    /// The key within its table.
-    pub fn key(self) -> &'static str {
-        self.quant().name
-    }
-
-    pub fn quant(self) -> Quant {
-        use Bounds::*;
-        use Quantity::*;
-        match self {
-            Slot::Velocity => Quant::new("velocity", Speed, Positive),
-            Slot::Pitch => Quant::new("pitch", Angle, Open(-90.0, 90.0)),
-            Slot::Weight => Quant::new("weight", MassOrWeight, Positive),
-            Slot::Gauge => Quant::new("gauge", Length, Positive),
-            Slot::Damping => Quant::new("damping", Dimensionless, NonNegative),
-            Slot::VmConstant => Quant::new("vm_constant", Dimensionless, Positive),
-            Slot::Prop(p) => match p {
-                Property::Radius => Quant::new("radius", Length, Positive),
-                Property::BaseRadius => Quant::new("base_radius", Length, Positive),
-                Property::Deadrise => Quant::new("deadrise", Angle, Open(0.0, 90.0)),
-                Property::NoseRadius => Quant::new("nose_radius", Length, NonNegative),
-                Property::Length => Quant::new("length", Length, Positive),
-                Property::YoungsModulus => Quant::new("youngs_modulus", Pressure, Positive),
-                Property::Poisson => Quant::new("poisson", Dimensionless, ClosedOpen(0.0, 0.5)),
-                Property::WaterDensity => Quant::new("density", Density, Positive),
-                Property::SoundSpeed => Quant::new("sound_speed", Speed, Positive),
-                Property::X(_) => Quant::new(p.column_name(), Dimensionless, Finite),
-            },
-        }
-    }
-
-    /// The runs.parquet column, whose unit is the slot's canonical unit.
-    pub fn column(self) -> &'static str {
-        match self {
-            Slot::Velocity => "velocity_m_s",
-            Slot::Pitch => "pitch_deg",
-            Slot::Weight => "mass_kg",
-            Slot::Gauge => "gauge_m",
-            Slot::Damping => "damping_ratio",
-            Slot::VmConstant => "vm_constant",
-            Slot::Prop(p) => p.column_name(),
-        }
-    }
-
-    /// Write `value` (canonical unit) into the case. A body property must belong to the case's
-    /// shape and a shell property needs a shell: both are checked when the study is parsed.
-    pub fn set(self, case: &mut Case, value: f64) {
-        match self {
-            Slot::Velocity => case.velocity_m_s = value,
-            Slot::Pitch => case.pitch_deg = value,
-            Slot::Weight => case.mass_kg = Some(value),
-            Slot::Gauge => case.gauge_m = Some(value),
-            Slot::Damping => case.damping_ratio = value,
-            Slot::VmConstant => case.vm_constant = value,
-            Slot::Prop(Property::WaterDensity) => case.water.density_kg_m3 = value,
-            Slot::Prop(Property::SoundSpeed) => case.water.sound_speed_m_s = value,
-            Slot::Prop(Property::X(k)) => case.x[k as usize] = Some(value),
-            Slot::Prop(p @ (Property::YoungsModulus | Property::Poisson)) => {
-                let shell = case
-                    .shell
-                    .as_mut()
-                    .expect("shell properties are only set on a case with a shell");
-                if p == Property::YoungsModulus {
-                    shell.youngs_modulus_pa = value;
-                } else {
-                    shell.poisson = value;
-                }
-            }
-            Slot::Prop(p) => match (p, &mut case.body) {
-                (
-                    Property::Radius,
-                    Body::Sphere { radius_m }
-                    | Body::Capsule { radius_m, .. }
-                    | Body::Cylinder { radius_m, .. },
-                ) => *radius_m = value,
-                (Property::BaseRadius, Body::Capsule { base_radius_m, .. }) => {
-                    *base_radius_m = value
-                }
-                (Property::BaseRadius, Body::Cone { base_radius_m, .. }) => {
-                    *base_radius_m = Some(value)
-                }
-                (
-                    Property::Deadrise,
-                    Body::Cone { deadrise_rad, .. } | Body::Wedge { deadrise_rad, .. },
-                ) => *deadrise_rad = value.to_radians(),
-                (Property::NoseRadius, Body::Cone { nose_radius_m, .. }) => *nose_radius_m = value,
-                (
-                    Property::Length,
-                    Body::Wedge { length_m, .. } | Body::Cylinder { length_m, .. },
-                ) => *length_m = value,
-                (p, body) => unreachable!(
-                    "{p:?} was checked against shape {} at parse time",
-                    body.shape_name()
-                ),
-            },
-        }
     }
 }
 
@@ -659,13 +440,40 @@ fn parse_varied(table: &Table, quant: &Quant) -> Result<Varied, StudyError> {
 mod tests {
     use super::*;
 
+    /// The input table's order is the designs' dimension order (a grid's first input varies
+    /// slowest, a random design draws input d from word pair d): pinned, because reordering
+    /// the table would move every point of every random design.
     #[test]
-    fn slot_order_is_canonical() {
-        for (i, slot) in Slot::ALL.iter().enumerate() {
-            assert_eq!(slot.index(), i);
-        }
-        let props: Vec<Property> = Slot::ALL.iter().filter_map(|s| s.property()).collect();
-        assert_eq!(props, Property::ALL);
+    fn input_order_is_the_designs_dimension_order() {
+        let order: Vec<&str> = Input::ALL.iter().map(|i| i.column()).collect();
+        assert_eq!(
+            order,
+            [
+                "velocity_m_s",
+                "pitch_deg",
+                "mass_kg",
+                "gauge_m",
+                "damping_ratio",
+                "vm_constant",
+                "radius_m",
+                "base_radius_m",
+                "deadrise_deg",
+                "nose_radius_m",
+                "length_m",
+                "youngs_modulus_pa",
+                "poisson",
+                "water_density_kg_m3",
+                "sound_speed_m_s",
+                "x1",
+                "x2",
+                "x3",
+                "x4",
+                "x5",
+                "x6",
+                "x7",
+                "x8",
+            ]
+        );
     }
 
     #[test]

@@ -32,7 +32,7 @@ pub enum SaltelliBlock {
 pub struct SaltelliLayout {
     /// N, the number of base samples: the design has N (d + 2) points.
     pub base: u64,
-    /// The d varied inputs as runs.parquet column names (`Slot::column`), in the order of
+    /// The d varied inputs as runs.parquet column names (`Input::column`), in the order of
     /// their AB blocks (and of the study's input columns).
     pub columns: Vec<&'static str>,
 }

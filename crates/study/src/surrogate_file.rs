@@ -70,7 +70,7 @@ pub fn to_toml(s: &Surrogate, source: &str) -> String {
         .iter()
         .map(|c| {
             let mut t = toml::map::Map::new();
-            t.insert("output".into(), Value::String(c.output.clone()));
+            t.insert("output".into(), Value::String(c.output.column().into()));
             t.insert("degree".into(), Value::Integer(i64::from(c.degree)));
             t.insert(
                 "coef".into(),
@@ -150,13 +150,14 @@ pub fn from_toml(text: &str) -> Result<Surrogate, SurrogateFileError> {
     let mut corrections = Vec::new();
     for (i, t) in tables("correction")?.into_iter().enumerate() {
         let path = format!("correction[{i}].");
-        let output = string(t, "output", &path)?;
-        if !CORRECTED.contains(&output.as_str()) {
+        let name = string(t, "output", &path)?;
+        let Some(output) = CORRECTED.into_iter().find(|o| o.column() == name) else {
+            let allowed: Vec<&str> = CORRECTED.iter().map(|o| o.column()).collect();
             return Err(err(
                 format!("{path}output"),
-                format!("\"{output}\": one of {}", CORRECTED.join(", ")),
+                format!("\"{name}\": one of {}", allowed.join(", ")),
             ));
-        }
+        };
         let degree = match t.get("degree") {
             Some(Value::Integer(k @ 0..=2)) => *k as u8,
             _ => return Err(err(format!("{path}degree"), "missing, or not 0, 1 or 2")),
@@ -231,7 +232,7 @@ mod tests {
                 },
             ],
             corrections: vec![Correction {
-                output: "peak_g".into(),
+                output: splash_models::Output::PeakG,
                 degree: 1,
                 coef: vec![0.1, -0.2, 1.0 / 3.0],
                 loo_rms: 0.031,
@@ -287,7 +288,8 @@ mod tests {
             )
         };
         let s = study("\"sph-surrogate\"", "[surrogate]\nfile = \"fit.toml\"").unwrap();
-        assert_eq!(s.point(2).surrogate.as_deref(), Some(&sample()));
+        assert_eq!(s.settings().surrogate.as_deref(), Some(&sample()));
+        assert_eq!(s.built_models()[0].name(), "sph-surrogate");
         let e = study("\"sph-surrogate\"", "").unwrap_err().to_string();
         assert!(
             e.contains("surrogate") && e.contains("splash surrogate fit"),

@@ -15,7 +15,7 @@ use std::sync::OnceLock;
 use proptest::prelude::*;
 use proptest::sample::{Index, select};
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-use splash_models::{Body, Case, Property};
+use splash_models::{Body, Case, Input, Settings};
 use splash_study::{Study, StudyError};
 use toml::Value;
 
@@ -223,12 +223,13 @@ fn finite_points(study: &Study, picks: &[u64]) -> Result<(), String> {
     for &pick in picks {
         let i = pick % n;
         let case = study.point(i);
-        finite_case(&case).map_err(|what| format!("point {i} of {n}: {what} in {case:?}"))?;
+        finite_case(&case, study.settings())
+            .map_err(|what| format!("point {i} of {n}: {what} in {case:?}"))?;
     }
     Ok(())
 }
 
-fn finite_case(case: &Case) -> Result<(), String> {
+fn finite_case(case: &Case, settings: &Settings) -> Result<(), String> {
     let mut values = vec![
         ("velocity", Some(case.velocity_m_s)),
         ("pitch", Some(case.pitch_deg)),
@@ -236,14 +237,14 @@ fn finite_case(case: &Case) -> Result<(), String> {
         ("gauge", case.gauge_m),
         ("damping", Some(case.damping_ratio)),
         ("vm_constant", Some(case.vm_constant)),
-        ("t_end", Some(case.solver.t_end_s)),
-        ("rtol", Some(case.solver.rtol)),
-        ("ode_rtol", Some(case.solver.ode_rtol)),
-        ("shell_mass", Some(case.shell_options.shell_mass_kg)),
-        ("chi", Some(case.shell_options.chi)),
+        ("t_end", Some(settings.solver.t_end_s)),
+        ("rtol", Some(settings.solver.rtol)),
+        ("ode_rtol", Some(settings.solver.ode_rtol)),
+        ("shell_mass", Some(settings.shell.shell_mass_kg)),
+        ("chi", Some(settings.shell.chi)),
     ];
-    for p in Property::ALL {
-        values.push((p.column_name(), case.property(p)));
+    for input in Input::ALL {
+        values.push((input.column(), case.get(input)));
     }
     if let Body::Profile { points } = &case.body {
         for &(z, r) in points.iter() {

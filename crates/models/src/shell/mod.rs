@@ -12,6 +12,6 @@ pub mod stiffness;
 pub use crate::rigid::shock_duration_s;
 
 pub use model::{
-    Formulation, ReplicaRow, Shell2Dof, Shell2DofWet, ShellPoint, ShellProblem, ShellSolution,
-    THESIS_STEP, Trace, Wetted,
+    Formulation, ReplicaRow, Shell, ShellPoint, ShellProblem, ShellSolution, THESIS_STEP, Trace,
+    Wetted,
 };

@@ -40,43 +40,64 @@ use crate::body::Body;
 use crate::numeric;
 use crate::ode::{self, Dense, OdeError, Stats, Step, Tolerance};
 use crate::rigid::{RigidProblem, THESIS_G, Theory, shock_duration_s, shock_pressure};
+use crate::settings::{ShellOptions, ShellStiffness, SolverSettings};
 use crate::shell::stiffness::{self, StiffnessLaw};
-use crate::{Case, G0, Model, Record, RunError, Sample, ShellStiffness};
+use crate::{Case, G0, Model, Record, RunError, Sample};
 
-/// `shell-2dof`: eq. 2.42-2.43, the thesis' main model.
-pub struct Shell2Dof;
-/// `shell-2dof-wet`: eq. 2.44-2.45, which also yields the lower surface's acceleration.
-pub struct Shell2DofWet;
+/// A shell model, `shell-2dof` or `shell-2dof-wet` by its formulation, with the study's solver
+/// settings and shell options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shell {
+    /// Which pair of equations.
+    pub formulation: Formulation,
+    /// Window, integrator tolerance, the thesis replica. Default [`SolverSettings::DEFAULT`].
+    pub solver: SolverSettings,
+    /// Spring law, shell mass, chi, dry frequency. Default [`ShellOptions::DEFAULT`].
+    pub options: ShellOptions,
+}
 
-impl Model for Shell2Dof {
-    fn name(&self) -> &'static str {
-        "shell-2dof"
+impl Shell {
+    /// `shell-2dof` with the default settings and options.
+    pub const CENTRE_OF_GRAVITY: Shell = Shell::new(
+        Formulation::CentreOfGravity,
+        SolverSettings::DEFAULT,
+        ShellOptions::DEFAULT,
+    );
+    /// `shell-2dof-wet` with the default settings and options.
+    pub const LOWER_SURFACE: Shell = Shell::new(
+        Formulation::LowerSurface,
+        SolverSettings::DEFAULT,
+        ShellOptions::DEFAULT,
+    );
+
+    /// The model of `formulation` with these settings and options.
+    pub const fn new(
+        formulation: Formulation,
+        solver: SolverSettings,
+        options: ShellOptions,
+    ) -> Shell {
+        Shell {
+            formulation,
+            solver,
+            options,
+        }
     }
-    fn run(&self, case: &Case) -> Result<Record, RunError> {
-        ShellProblem::new(case, Formulation::CentreOfGravity)?.record()
-    }
-    fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
-        ShellProblem::new(case, Formulation::CentreOfGravity)?
-            .history(n)
-            .map(Some)
-    }
-    fn cost_hint_s(&self, _case: &Case) -> f64 {
-        // Measured: about 30 us a run at the default tolerance and t_end = 15 ms.
-        3e-5
+
+    /// The problem of one case, validated.
+    pub fn problem(&self, case: &Case) -> Result<ShellProblem, RunError> {
+        ShellProblem::new(case, self.formulation, &self.solver, &self.options)
     }
 }
 
-impl Model for Shell2DofWet {
+impl Model for Shell {
     fn name(&self) -> &'static str {
-        "shell-2dof-wet"
+        self.formulation.model_name()
     }
     fn run(&self, case: &Case) -> Result<Record, RunError> {
-        ShellProblem::new(case, Formulation::LowerSurface)?.record()
+        self.problem(case)?.record()
     }
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
-        ShellProblem::new(case, Formulation::LowerSurface)?
-            .history(n)
-            .map(Some)
+        self.problem(case)?.history(n).map(Some)
     }
     fn cost_hint_s(&self, _case: &Case) -> f64 {
         // Measured: about 30 us a run at the default tolerance and t_end = 15 ms.
@@ -93,6 +114,17 @@ pub enum Formulation {
     /// Eq. 2.44-2.45 (B.5-B.8): the lower surface's velocity from momentum, its acceleration
     /// from the force on the virtual mass. Adds `peak_shell_g`.
     LowerSurface,
+}
+
+impl Formulation {
+    /// The name of the model of this formulation, as study files and the `model` column
+    /// spell it.
+    pub fn model_name(self) -> &'static str {
+        match self {
+            Formulation::CentreOfGravity => "shell-2dof",
+            Formulation::LowerSurface => "shell-2dof-wet",
+        }
+    }
 }
 
 /// The thesis started its program at y1 = 1e-6 ft (Appendix B), m.
@@ -247,8 +279,14 @@ pub struct ShellSolution {
 }
 
 impl ShellProblem {
-    /// Validate a case and reduce it; `RunError::Invalid` names what to set or change.
-    pub fn new(case: &Case, formulation: Formulation) -> Result<ShellProblem, RunError> {
+    /// Validate a case and reduce it, with the study's solver settings and shell options;
+    /// `RunError::Invalid` names what to set or change.
+    pub fn new(
+        case: &Case,
+        formulation: Formulation,
+        solver: &SolverSettings,
+        opts: &ShellOptions,
+    ) -> Result<ShellProblem, RunError> {
         let inv = |m: String| Err(RunError::Invalid(m));
         let (radius, rim_depth) = match case.body {
             Body::Sphere { radius_m } => (radius_m, radius_m),
@@ -289,7 +327,7 @@ impl ShellProblem {
             );
         };
         // Velocity, mass, vm_constant, water density and the body's own dimensions.
-        let rigid = RigidProblem::new(case, Theory::VonKarman)?;
+        let rigid = RigidProblem::new(case, Theory::VonKarman, solver)?;
         if !(gauge.is_finite() && gauge > 0.0 && gauge < radius) {
             return inv(format!(
                 "gauge {gauge} m must be positive and below the radius"
@@ -302,7 +340,6 @@ impl ShellProblem {
         if !(0.0..0.5).contains(&poisson) {
             return inv(format!("Poisson ratio {poisson} must be in [0, 0.5)"));
         }
-        let opts = &case.shell_options;
         let (shell_mass, chi) = (opts.shell_mass_kg, opts.chi);
         if !(shell_mass.is_finite() && shell_mass >= 0.0 && shell_mass < rigid.mass) {
             return inv(format!(
@@ -317,15 +354,15 @@ impl ShellProblem {
         if !(zeta.is_finite() && zeta >= 0.0) {
             return inv(format!("damping ratio {zeta} must be 0 or positive"));
         }
-        let t_end = case.solver.t_end_s;
+        let t_end = solver.t_end_s;
         if !(t_end.is_finite() && t_end > 0.0) {
             return inv(format!("t_end {t_end} s must be positive"));
         }
-        let rtol = case.solver.ode_rtol;
+        let rtol = solver.ode_rtol;
         if !(rtol > 0.0 && rtol <= 1e-2) {
             return inv(format!("solver.ode_rtol {rtol} must be in (0, 0.01]"));
         }
-        let replica = case.solver.thesis_replica;
+        let replica = solver.thesis_replica;
         if replica {
             if !matches!(case.body, Body::Sphere { .. }) {
                 return inv(

@@ -11,7 +11,7 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_8, PI, SQRT_2};
 
-use crate::case::ShellStiffness;
+use crate::settings::ShellStiffness;
 
 /// Euler's constant gamma.
 const EULER_GAMMA: f64 = 0.577_215_664_901_532_9;

@@ -1,19 +1,19 @@
-//! Shared by the validation tests: the seeds' published tables in `shared/data/`, which sits
-//! beside the checkout (CI lays a copy of `shared/` next to the clone).
+//! Shared by the validation tests: the published tables in the repository's `data/published/`
+//! (its README names each source by author, year, title and table).
 #![allow(dead_code)] // each test file uses its own part of this module
 
-/// The text of one of the shared tables.
+/// The text of one of the published tables.
 pub fn data(name: &str) -> String {
-    let path = format!("{}/../../../shared/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/../../data/published/{name}", env!("CARGO_MANIFEST_DIR"));
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-/// Split a CSV line on commas (the shared tables quote nothing).
+/// Split a CSV line on commas (the published tables quote nothing).
 pub fn cells(line: &str) -> Vec<&str> {
     line.split(',').collect()
 }
 
-/// Bingman's shell model (`bingman-1967-water-impact-loads-on-structures.txt`, Section II and
+/// Bingman's shell model (Bingman 1967, *Water Impact Loads on Structures*, Section II and
 /// Appendix B): sphere R = 2 ft, W = 30 lb, aluminium E = 10.5e6 psi, nu = 0.3, water
 /// rho g = 62.5 lb/ft^3, with gauge `h_in` inches at `v_fps` ft/s.
 pub fn thesis_shell(h_in: f64, v_fps: f64) -> splash_models::Case {

@@ -1,0 +1,74 @@
+//! The one contract between the runner and the physics.
+
+use crate::row::Status;
+use crate::{Case, Record};
+
+/// Why a run produced no record. Each becomes a row whose `status` is the variant's name.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// The model cannot handle this body or these inputs (status `invalid`).
+    #[error("{0}")]
+    Invalid(String),
+    /// The numerics blew up: non-finite state, step size collapse (status `diverged`).
+    #[error("{0}")]
+    Diverged(String),
+    /// Anything else that went wrong inside the model, including a caught panic (status `failed`).
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl RunError {
+    /// The status of the row this error becomes.
+    pub fn status(&self) -> Status {
+        match self {
+            RunError::Invalid(_) => Status::Invalid,
+            RunError::Diverged(_) => Status::Diverged,
+            RunError::Failed(_) => Status::Failed,
+        }
+    }
+}
+
+/// An impact model: a design point in, one fixed record out, or a per-run error.
+///
+/// A model is built once per study with the study's settings (tolerances, `[sph]`, shell
+/// options), and is then a pure function of the case (no interior state, no randomness),
+/// which is what makes a study bit-identical for any thread count.
+pub trait Model: Send + Sync {
+    /// The name used in study files and the `model` column (part of the interface).
+    fn name(&self) -> &'static str;
+    /// Run one case.
+    fn run(&self, case: &Case) -> Result<Record, RunError>;
+    /// Rough wall time of one run of `case` on one core, s: the runner sizes its chunks, and a
+    /// sweep its durable parts, from it, so that progress is reported often and a kill loses
+    /// little for slow models while overhead stays small for fast ones. It never affects
+    /// results. It is asked of the study's first point. Default 1e-6 (a closed-form model).
+    fn cost_hint_s(&self, case: &Case) -> f64 {
+        let _ = case;
+        1e-6
+    }
+    /// The run's time history at `n` instants from contact to the window's end (the thesis'
+    /// Figures 5, 6 and 12-15), for looking at one run; `Ok(None)` for a model that keeps none.
+    fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
+        let _ = (case, n);
+        Ok(None)
+    }
+}
+
+/// One instant of a run's time history, SI; `None` where the model has no such quantity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Time after contact, s.
+    pub t_s: f64,
+    /// C.g. deceleration, g (positive slowing the body).
+    pub accel_g: f64,
+    /// C.g. velocity, m/s (positive downwards).
+    pub velocity_m_s: f64,
+    /// C.g. penetration below the undisturbed surface, m.
+    pub depth_m: f64,
+    /// Deflection of the shell's lower centre, m (positive inwards).
+    pub deflection_m: Option<f64>,
+    /// Mean pressure over the footprint, Pa.
+    pub pressure_pa: Option<f64>,
+    /// The rigid body's deceleration at the same inputs and time, g (for the shell models).
+    pub rigid_accel_g: Option<f64>,
+}

@@ -1,0 +1,176 @@
+//! The one table of outputs: every number a run can produce, as a runs.parquet column with its
+//! unit and meaning, and the `Record` a model returns, one field per output.
+//!
+//! The table is written once, in the `outputs!` invocation below; the `Output` enum, the
+//! `OUTPUTS` rows and `Record`'s fields are all generated from it, so adding an output is one
+//! entry there (and the model that fills it). Everything that lists outputs (the runs schema,
+//! the summary, the Sobol table, the surrogate, the divergence check) reads `Output::ALL`.
+//!
+//! A field a model does not produce stays `None` and becomes a null, never a zero, so a
+//! notebook cannot mistake "not computed" for "computed as nothing".
+
+use std::ops::{Index, IndexMut};
+
+/// One row of the output table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OutputSpec {
+    /// Which output this row describes.
+    pub id: Output,
+    /// The runs.parquet column (the unit is in the name where it has one).
+    pub column: &'static str,
+    /// The unit of its values: an SI unit, `g0` (multiples of standard gravity), `%`, or `1`
+    /// for a pure number.
+    pub unit: &'static str,
+    /// What it is: one or two sentences.
+    pub doc: &'static str,
+}
+
+macro_rules! outputs {
+    ($( $(#[doc = $doc:literal])+ $id:ident $field:ident $unit:literal, )+) => {
+        /// An output of a run: the name of a row of [`OUTPUTS`], in its order.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        #[repr(u8)]
+        pub enum Output {
+            $( $(#[doc = $doc])+ $id, )+
+        }
+
+        /// How many outputs there are.
+        pub const N_OUTPUTS: usize = [$(Output::$id),+].len();
+
+        impl Output {
+            /// Every output, in table (and column) order.
+            pub const ALL: [Output; N_OUTPUTS] = [$(Output::$id),+];
+        }
+
+        /// The output table, one row per [`Output`], in its order.
+        pub static OUTPUTS: [OutputSpec; N_OUTPUTS] = [
+            $( OutputSpec {
+                id: Output::$id,
+                column: stringify!($field),
+                unit: $unit,
+                doc: concat!($($doc),+).trim_ascii(),
+            }, )+
+        ];
+
+        /// Outputs of one run, one field per row of [`OUTPUTS`] (`None` = not produced).
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct Record {
+            $( $(#[doc = $doc])+ pub $field: Option<f64>, )+
+        }
+
+        impl Index<Output> for Record {
+            type Output = Option<f64>;
+            fn index(&self, o: Output) -> &Option<f64> {
+                match o { $( Output::$id => &self.$field, )+ }
+            }
+        }
+
+        impl IndexMut<Output> for Record {
+            fn index_mut(&mut self, o: Output) -> &mut Option<f64> {
+                match o { $( Output::$id => &mut self.$field, )+ }
+            }
+        }
+    };
+}
+
+outputs! {
+    /// Maximum c.g. deceleration over the window, in units of g0.
+    PeakG peak_g "g0",
+    /// The first local maximum of the c.g. deceleration (the impact peak), g0.
+    FirstPeakG first_peak_g "g0",
+    /// Time of `peak_g` after first contact.
+    TPeak t_peak_s "s",
+    /// Maximum water force on the body (for 2-D bodies: per unit length times the length).
+    PeakForce peak_force_n "N",
+    /// Maximum mean footprint pressure (null for rigid bodies: unbounded as t -> 0).
+    PeakPressure peak_pressure_pa "Pa",
+    /// Mean footprint pressure (force / footprint area) at the time of the peak.
+    PressureAtPeak pressure_at_peak_pa "Pa",
+    /// Critical (buckling) pressure p_cr of the shell (eq. 2.29).
+    PCr p_cr_pa "Pa",
+    /// p_cr / peak pressure - 1; negative means the shell buckles.
+    BucklingMargin buckling_margin "1",
+    /// Maximum relative deflection of the shell.
+    MaxDeflection max_deflection_m "m",
+    /// 1.21 h / max deflection - 1 (eq. 2.30).
+    DeflectionMargin deflection_margin "1",
+    /// Coupled shell-water frequency over the first two cycles.
+    FCoupled f_coupled_hz "Hz",
+    /// Coupled frequency over the last cycles of the window.
+    FLate f_late_hz "Hz",
+    /// In-air shell frequency.
+    FDry f_dry_hz "Hz",
+    /// (f_coupled - f_dry) / f_dry, percent.
+    FShift f_shift_pct "%",
+    /// Peak acceleration of the shell's lower surface, g0.
+    PeakShellG peak_shell_g "g0",
+    /// Acoustic shock pressure rho c V0 of the first instant.
+    ShockPressure shock_pressure_pa "Pa",
+    /// How long the acoustic shock pressure lasts, R V0 / (2 c^2) (Bingman Section V); null for
+    /// a body without a spherical bottom.
+    ShockDuration shock_duration_s "s",
+}
+
+impl std::fmt::Display for Output {
+    /// The runs.parquet column.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.column())
+    }
+}
+
+impl Output {
+    /// This output's row of the table.
+    pub fn spec(self) -> &'static OutputSpec {
+        &OUTPUTS[self as usize]
+    }
+
+    /// The runs.parquet column.
+    pub fn column(self) -> &'static str {
+        self.spec().column
+    }
+
+    /// The output whose runs.parquet column is `column`.
+    pub fn from_column(column: &str) -> Option<Output> {
+        OUTPUTS.iter().find(|s| s.column == column).map(|s| s.id)
+    }
+}
+
+impl Record {
+    /// The outputs in table order.
+    pub fn values(&self) -> [Option<f64>; N_OUTPUTS] {
+        Output::ALL.map(|o| self[o])
+    }
+
+    /// The first output that is a non-finite number, if any: a run that produced one diverged.
+    pub fn first_non_finite(&self) -> Option<(Output, f64)> {
+        Output::ALL
+            .into_iter()
+            .find_map(|o| self[o].filter(|v| !v.is_finite()).map(|v| (o, v)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_record_is_indexed_by_the_table_in_order() {
+        let mut r = Record::default();
+        for (i, o) in Output::ALL.into_iter().enumerate() {
+            assert_eq!(o.spec().id, o);
+            assert_eq!(Output::from_column(o.column()), Some(o));
+            assert!(!o.spec().doc.is_empty() && !o.spec().doc.starts_with(' '));
+            r[o] = Some(i as f64);
+        }
+        assert_eq!(
+            r.values().map(|v| v.unwrap() as usize),
+            std::array::from_fn(|i| i)
+        );
+        assert_eq!(r.t_peak_s, Some(2.0));
+        assert_eq!(Output::TPeak.column(), "t_peak_s");
+        assert_eq!(Output::from_column("nope"), None);
+        assert_eq!(r.first_non_finite(), None);
+        r.f_late_hz = Some(f64::NAN);
+        assert!(matches!(r.first_non_finite(), Some((Output::FLate, v)) if v.is_nan()));
+    }
+}

@@ -1,0 +1,208 @@
+//! The settings a study gives once for all its points, each a plain struct whose docs state
+//! its defaults (`[solver]`, `[shell]`'s options, `[sph]`, `[surrogate]`), gathered in
+//! [`Settings`], from which every model of a study is built (`crate::catalog`).
+
+use std::sync::Arc;
+
+use crate::surrogate::Surrogate;
+
+/// The spring law K(y) of the shell models: the stiffness of the shallow spherical shell under
+/// the water pressure, spread uniformly over the footprint circle of radius c = r(y1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ShellStiffness {
+    /// K = pi E h c^2 / R^2 (eq. 2.33; eq. 2.34 with c^2 = 2 R y1 - y1^2): the membrane limit,
+    /// zero at first contact. Bingman's choice. Default.
+    #[default]
+    Eq234,
+    /// The larger of eq. 2.34 and the point-load stiffness K = 4 E h^2 / (sqrt(3 (1 - nu^2)) R)
+    /// of eq. 2.35, which the text recommends near y1 = 0.
+    MaxConcentrated,
+    /// Eq. 2.22 with Timoshenko's psi4'(mu), mu = c (12 (1 - nu^2))^(1/4) / sqrt(R h)
+    /// (1.818 c / sqrt(R h) at nu = 0.3, eq. 2.24); psi4' from the Kelvin-function series up to
+    /// mu = 6 and the asymptotic eq. 2.23 above, as the thesis did. It runs from eq. 2.35 at
+    /// c = 0 to eq. 2.34 for large c (Fig. 11).
+    Kelvin,
+}
+
+impl ShellStiffness {
+    /// Every option, in the order of `NAMES`.
+    pub const ALL: [ShellStiffness; 3] = [
+        ShellStiffness::Eq234,
+        ShellStiffness::MaxConcentrated,
+        ShellStiffness::Kelvin,
+    ];
+    /// The names study files use (`[shell] stiffness = ...`), in the order of `ALL`.
+    pub const NAMES: [&'static str; 3] = ["eq-2.34", "max-concentrated", "kelvin"];
+
+    /// The study-file name.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+
+    /// The option of that study-file name.
+    pub fn from_name(name: &str) -> Option<ShellStiffness> {
+        Self::NAMES
+            .iter()
+            .position(|&n| n == name)
+            .map(|i| Self::ALL[i])
+    }
+}
+
+/// The in-air (dry) natural frequency of the shell, which `f_dry_hz` reports and `f_shift_pct`
+/// compares the coupled frequency with. Bingman measured it by tapping the model above the
+/// water (Table V: 340, 525 and 835 Hz for the 0.032, 0.050 and 0.080 in shells).
+#[derive(Clone, Debug, PartialEq)]
+pub enum DryFrequency {
+    /// One frequency for every gauge, Hz.
+    Value(f64),
+    /// Proportional to the gauge, Hz per metre of h (a plate-like local mode; Table V's three
+    /// shells fit about 10,500 Hz per inch).
+    PerGauge(f64),
+    /// Measured (gauge m, frequency Hz) pairs, gauge strictly increasing: linear between them,
+    /// none (null) for a gauge outside their range.
+    Table(Arc<[(f64, f64)]>),
+}
+
+impl DryFrequency {
+    /// The dry frequency of a shell of gauge `gauge_m`, Hz, or `None` where the study gives none.
+    pub fn at(&self, gauge_m: f64) -> Option<f64> {
+        match self {
+            DryFrequency::Value(f) => Some(*f),
+            DryFrequency::PerGauge(k) => Some(k * gauge_m),
+            DryFrequency::Table(points) => {
+                let i = points.partition_point(|p| p.0 < gauge_m);
+                if i < points.len() && points[i].0 == gauge_m {
+                    return Some(points[i].1);
+                }
+                if i == 0 || i == points.len() {
+                    return None;
+                }
+                let ((h0, f0), (h1, f1)) = (points[i - 1], points[i]);
+                Some(f0 + (f1 - f0) * (gauge_m - h0) / (h1 - h0))
+            }
+        }
+    }
+}
+
+/// Modelling options of the shell models beyond the material (eq. 2.17-2.18, 2.22-2.35).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShellOptions {
+    /// The spring law K(y). Default eq. 2.34.
+    pub stiffness: ShellStiffness,
+    /// Mass M_s of the deforming part of the shell, lumped at its lower centre (eq. 2.17), kg;
+    /// it is part of the body mass M, and the spring drives the rest, M - M_s. Default 0 (Bingman,
+    /// who estimated M_s / m* of about 0.13 after the first 0.25 ms and left it out).
+    pub shell_mass_kg: f64,
+    /// Fraction chi in (0, 1] of the centre deflection rate that the wetted surface moves with on
+    /// average (eq. 2.17). Default 1 (Bingman); Appendix B's linear deflection shape gives 2/3.
+    pub chi: f64,
+    /// The shell's in-air frequency, where the study gives one. Default none.
+    pub dry_frequency: Option<DryFrequency>,
+}
+
+impl ShellOptions {
+    /// The defaults, as a constant.
+    pub const DEFAULT: ShellOptions = ShellOptions {
+        stiffness: ShellStiffness::Eq234,
+        shell_mass_kg: 0.0,
+        chi: 1.0,
+        dry_frequency: None,
+    };
+}
+
+impl Default for ShellOptions {
+    fn default() -> Self {
+        ShellOptions::DEFAULT
+    }
+}
+
+/// How the rigid models integrate the motion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum RigidMethod {
+    /// The equations as written, converged: closed form where one exists (von Karman sphere,
+    /// eq. 2.8/2.16), otherwise adaptive quadrature of t(y) with the peak located by a
+    /// bracketed maximiser. Default.
+    #[default]
+    Converged,
+    /// The thesis' own explicit finite-difference scheme of Appendix A (steps of 0.00025 s x10,
+    /// 0.0005 s x10, 0.001 s x10, 0.002 s x10; acceleration = dv/(dt * 32.2 ft/s^2)), kept to
+    /// reproduce Tables VII and VIII to their printed digits.
+    BingmanFd,
+}
+
+/// Numerical settings shared by the models (`[solver]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverSettings {
+    /// End of the simulated window t_end, s: every peak is a peak over [0, t_end]. Default 0.015
+    /// (the thesis' run length).
+    pub t_end_s: f64,
+    /// Relative tolerance of quadratures and integrators. Default 1e-10.
+    pub rtol: f64,
+    /// Rigid-model integration method. Default `Converged`.
+    pub rigid_method: RigidMethod,
+    /// Relative tolerance of the shell models' adaptive Runge-Kutta integrator (the local error
+    /// of each state relative to its largest size so far). Default 1e-8, which converges
+    /// `peak_g` and `f_coupled_hz` to better than 3e-7 on the thesis' cases.
+    pub ode_rtol: f64,
+    /// Run the shell models as Bingman's 1967 program did instead of converged: classic RK4 at a
+    /// fixed 0.00025 s, footprint r^2 = 2 R y, masses W / 32.2 ft/s^2, start at y1 = 1e-6 ft
+    /// with a first stage whose deflection rate is V0 / 2, outputs on the step grid (Appendix B,
+    /// SPEC "Definitions"). Reproduces Tables IX and X. Default false.
+    pub thesis_replica: bool,
+}
+
+impl SolverSettings {
+    /// The defaults, as a constant (for models built with them in a `const`).
+    pub const DEFAULT: SolverSettings = SolverSettings {
+        t_end_s: 0.015,
+        rtol: 1e-10,
+        rigid_method: RigidMethod::Converged,
+        ode_rtol: 1e-8,
+        thesis_replica: false,
+    };
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings::DEFAULT
+    }
+}
+
+/// The `sph` model's settings a study may give (`[sph]`); every other SPH parameter is the
+/// solver's documented default.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphSettings {
+    /// Particles across the reference half-width c_ref (the wetted half-width von Karman gives
+    /// at the end of the window), dimensionless. Default 20: a coarse 2-D run in a few seconds;
+    /// the peak of a slow, heavy slam needs about 40 (see `results/validation/sph.md`).
+    pub resolution: f64,
+    /// Cut-off of the zero-phase Butterworth low-pass the loads are read through, Hz.
+    /// Default 1000 (Challa's filter).
+    pub filter_cutoff_hz: f64,
+    /// The artificial sound speed as a multiple of the fastest flow (body, free fall of the
+    /// water column, Wagner's contact line), dimensionless; at least 10. Default 10.
+    pub sound_speed_factor: f64,
+}
+
+impl Default for SphSettings {
+    fn default() -> Self {
+        SphSettings {
+            resolution: 20.0,
+            filter_cutoff_hz: 1000.0,
+            sound_speed_factor: 10.0,
+        }
+    }
+}
+
+/// Everything a study says once for all its points that a model may be built with.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Settings {
+    /// `[solver]`.
+    pub solver: SolverSettings,
+    /// The shell models' options of `[shell]` (the material is an input of each case).
+    pub shell: ShellOptions,
+    /// `[sph]`.
+    pub sph: SphSettings,
+    /// `[surrogate]`'s fitted correction, where the study names one.
+    pub surrogate: Option<Arc<Surrogate>>,
+}

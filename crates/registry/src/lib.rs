@@ -1,0 +1,188 @@
+//! The one table of models: every model Splash can run, with the inputs it needs, the study
+//! tables it reads, the outputs it fills and how it is built from a study's settings.
+//!
+//! This crate sits above every crate that implements a model (`splash-models`, `splash-sph`)
+//! so that the table can name them all; everything else that lists, checks or builds models
+//! (the study parser, `splash check`, the runner's callers) reads [`MODELS`]. Adding a model
+//! is one entry here and its implementation.
+#![deny(missing_docs)]
+
+use std::sync::Arc;
+
+use splash_core::{Input, Model, Output};
+use splash_models::catalog::{BuildError, ModelInfo, SettingsTable};
+use splash_models::surrogate::{CORRECTED, Corrected};
+use splash_models::{Formulation, Ishigami, Rigid, Settings, Shell, SobolG, Theory};
+use splash_sph::SphModel;
+
+/// What the rigid models fill.
+const RIGID_OUTPUTS: &[Output] = &[
+    Output::PeakG,
+    Output::FirstPeakG,
+    Output::TPeak,
+    Output::PeakForce,
+    Output::PressureAtPeak,
+    Output::ShockPressure,
+    Output::ShockDuration,
+];
+
+/// What `shell-2dof` fills: everything but the lower surface's acceleration (`f_dry_hz` and
+/// `f_shift_pct` where the study gives a dry frequency).
+const SHELL_OUTPUTS: &[Output] = &[
+    Output::PeakG,
+    Output::FirstPeakG,
+    Output::TPeak,
+    Output::PeakForce,
+    Output::PeakPressure,
+    Output::PressureAtPeak,
+    Output::PCr,
+    Output::BucklingMargin,
+    Output::MaxDeflection,
+    Output::DeflectionMargin,
+    Output::FCoupled,
+    Output::FLate,
+    Output::FDry,
+    Output::FShift,
+    Output::ShockPressure,
+    Output::ShockDuration,
+];
+
+/// Every model, in the order messages list them.
+pub static MODELS: &[ModelInfo] = &[
+    ModelInfo {
+        name: "rigid-vk",
+        doc: "von Karman momentum theory on the wetted footprint of the pitched body",
+        needs: &[Input::Weight],
+        tables: &[],
+        outputs: RIGID_OUTPUTS,
+        build: |s| Ok(Arc::new(Rigid::new(Theory::VonKarman, s.solver))),
+    },
+    ModelInfo {
+        name: "rigid-wagner",
+        doc: "the same with Wagner's splash-up widening of the wetted radius",
+        needs: &[Input::Weight],
+        tables: &[],
+        outputs: RIGID_OUTPUTS,
+        build: |s| Ok(Arc::new(Rigid::new(Theory::Wagner, s.solver))),
+    },
+    ModelInfo {
+        name: "shell-2dof",
+        doc: "Bingman's flexible spherical shell, eq. 2.42-2.43",
+        needs: &[Input::Weight, Input::Gauge, Input::YoungsModulus],
+        tables: &[SettingsTable::Shell, SettingsTable::Ode],
+        outputs: SHELL_OUTPUTS,
+        build: |s| {
+            let m = Shell::new(Formulation::CentreOfGravity, s.solver, s.shell.clone());
+            Ok(Arc::new(m))
+        },
+    },
+    ModelInfo {
+        name: "shell-2dof-wet",
+        doc: "the second formulation, eq. 2.44-2.45, with the lower surface's acceleration",
+        needs: &[Input::Weight, Input::Gauge, Input::YoungsModulus],
+        tables: &[SettingsTable::Shell, SettingsTable::Ode],
+        outputs: &[
+            Output::PeakG,
+            Output::FirstPeakG,
+            Output::TPeak,
+            Output::PeakForce,
+            Output::PeakPressure,
+            Output::PressureAtPeak,
+            Output::PCr,
+            Output::BucklingMargin,
+            Output::MaxDeflection,
+            Output::DeflectionMargin,
+            Output::FCoupled,
+            Output::FLate,
+            Output::FDry,
+            Output::FShift,
+            Output::PeakShellG,
+            Output::ShockPressure,
+            Output::ShockDuration,
+        ],
+        build: |s| {
+            let m = Shell::new(Formulation::LowerSurface, s.solver, s.shell.clone());
+            Ok(Arc::new(m))
+        },
+    },
+    ModelInfo {
+        name: "sph",
+        doc: "reduced-order weakly-compressible SPH of the entry",
+        needs: &[Input::Weight],
+        tables: &[SettingsTable::Sph],
+        outputs: &[
+            Output::PeakG,
+            Output::FirstPeakG,
+            Output::TPeak,
+            Output::PeakForce,
+            Output::PeakPressure,
+            Output::PressureAtPeak,
+            Output::ShockPressure,
+        ],
+        build: |s| Ok(Arc::new(SphModel::with_settings(&s.sph, &s.solver))),
+    },
+    ModelInfo {
+        name: "sph-surrogate",
+        doc: "a fitted correction of a rigid model towards sph, inside its training box",
+        needs: &[Input::Weight],
+        tables: &[SettingsTable::Surrogate],
+        outputs: &CORRECTED,
+        build: build_surrogate,
+    },
+    ModelInfo {
+        name: "ishigami",
+        doc: "the Ishigami test function of x1..x3, written into peak_g",
+        // Its runs say which x is missing; a study of it without them is a test of the
+        // analytic path, not a mistake worth a note.
+        needs: &[],
+        tables: &[],
+        outputs: &[Output::PeakG],
+        build: |_| Ok(Arc::new(Ishigami::STANDARD)),
+    },
+    ModelInfo {
+        name: "sobol-g",
+        doc: "Sobol's G test function of the x1..x8 given, written into peak_g",
+        needs: &[],
+        tables: &[],
+        outputs: &[Output::PeakG],
+        build: |_| Ok(Arc::new(SobolG::SALTELLI)),
+    },
+];
+
+/// `sph-surrogate`: the study's fitted correction around the model it was fitted on, built
+/// with the same settings.
+fn build_surrogate(s: &Settings) -> Result<Arc<dyn Model>, BuildError> {
+    let fit = s.surrogate.clone().ok_or_else(|| {
+        "sph-surrogate needs a fitted surrogate: [surrogate] file = \"...\" in the study, written by `splash surrogate fit`".to_owned()
+    })?;
+    if fit.base == "sph-surrogate" {
+        return Err("a surrogate cannot correct sph-surrogate itself".to_owned());
+    }
+    let base = build(&fit.base, s)?;
+    Ok(Arc::new(Corrected::new(base, fit)?))
+}
+
+/// The table's entry for `name`.
+pub fn find(name: &str) -> Option<&'static ModelInfo> {
+    MODELS.iter().find(|m| m.name == name)
+}
+
+/// Every model name, in table order.
+pub fn names() -> impl Iterator<Item = &'static str> {
+    MODELS.iter().map(|m| m.name)
+}
+
+/// The model `name` built with `settings`; an error for an unknown name or settings it
+/// cannot be built with.
+pub fn build(name: &str, settings: &Settings) -> Result<Arc<dyn Model>, BuildError> {
+    let info = find(name).ok_or_else(|| {
+        format!(
+            "unknown model \"{name}\" (allowed: {})",
+            names().collect::<Vec<_>>().join(", ")
+        )
+    })?;
+    (info.build)(settings)
+}
+
+#[cfg(test)]
+mod tests;

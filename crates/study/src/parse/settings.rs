@@ -1,0 +1,381 @@
+//! The settings a study gives once for all its points ([`Settings`]): `[solver]`, `[sph]`,
+//! `[shell]`'s modelling options and `[surrogate]`'s fitted correction. A table only some
+//! models read is refused where none of them runs, and its defaults are reported only where
+//! one does; which models read which table is the table of models' to say.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use splash_core::units::Quantity;
+use splash_models::surrogate::Surrogate;
+use splash_models::{
+    DryFrequency, ModelInfo, RigidMethod, Settings, SettingsTable, ShellOptions, ShellStiffness,
+    SolverSettings, SphSettings,
+};
+use toml::Value;
+
+use crate::error::StudyError;
+use crate::params::{Bounds, Quant, parse_fixed};
+use crate::reader::{Field, Table};
+use crate::surrogate_file;
+
+/// Every key of `[shell]`: the material (inputs) and the options.
+pub(super) const SHELL_KEYS: [&str; 6] = [
+    "youngs_modulus",
+    "poisson",
+    "stiffness",
+    "shell_mass",
+    "chi",
+    "dry_frequency",
+];
+const METHODS: [(&str, RigidMethod); 2] = [
+    ("converged", RigidMethod::Converged),
+    ("bingman-fd", RigidMethod::BingmanFd),
+];
+
+/// The models that read a settings table: those the study runs, and every one in the table of
+/// models (for the message that says which model to add).
+struct Readers {
+    running: Vec<&'static str>,
+    known: Vec<&'static str>,
+}
+
+impl Readers {
+    fn of(table: SettingsTable, models: &[&ModelInfo]) -> Readers {
+        Readers {
+            running: models
+                .iter()
+                .filter(|m| m.reads(table))
+                .map(|m| m.name)
+                .collect(),
+            known: splash_registry::MODELS
+                .iter()
+                .filter(|m| m.reads(table))
+                .map(|m| m.name)
+                .collect(),
+        }
+    }
+
+    /// "sph model", or "a and b models".
+    fn all(&self) -> String {
+        let s = if self.known.len() == 1 { "" } else { "s" };
+        format!("{} model{s}", self.known.join(" and "))
+    }
+
+    /// `"sph"`, or `"a" or "b"`.
+    fn quoted(&self) -> String {
+        let q: Vec<String> = self.known.iter().map(|n| format!("\"{n}\"")).collect();
+        q.join(" or ")
+    }
+}
+
+/// `[solver]`, `[surrogate]` and `[sph]`, in that order (the shell options are read with the
+/// rest of `[shell]`, [`parse_shell_options`]).
+pub(super) fn parse_global(
+    root: &Table,
+    models: &[&ModelInfo],
+    base_dir: &Path,
+    defaults: &mut Vec<String>,
+) -> Result<Settings, StudyError> {
+    let ode = models.iter().any(|m| m.reads(SettingsTable::Ode));
+    let solver = parse_solver(root.table("solver")?, ode, defaults)?;
+    let surrogate = parse_surrogate(root.table("surrogate")?, models, base_dir, root)?;
+    let sph = parse_sph(root, models, defaults)?;
+    Ok(Settings {
+        solver,
+        shell: ShellOptions::default(),
+        sph,
+        surrogate,
+    })
+}
+
+/// `[surrogate] file = "fit.toml"` (relative to the study file): the fitted correction that
+/// `sph-surrogate` applies, read once here so that every point shares it. Required by, and only
+/// allowed with, the models that read [`SettingsTable::Surrogate`].
+fn parse_surrogate(
+    table: Option<Table>,
+    models: &[&ModelInfo],
+    base_dir: &Path,
+    root: &Table,
+) -> Result<Option<Arc<Surrogate>>, StudyError> {
+    let readers = Readers::of(SettingsTable::Surrogate, models);
+    let Some(table) = table else {
+        if let Some(first) = readers.running.first() {
+            return Err(root.missing(
+                "surrogate",
+                &format!("{first} needs its fitted correction: add [surrogate] with file = \"...\" (written by `splash surrogate fit`)"),
+            ));
+        }
+        return Ok(None);
+    };
+    table.only(&["file"], "")?;
+    let field = table.get("file").ok_or_else(|| {
+        table.missing(
+            "file",
+            "the surrogate file written by `splash surrogate fit`",
+        )
+    })?;
+    if readers.running.is_empty() {
+        return Err(field.err(format!(
+            "only the {} reads a surrogate: add it to models or remove [surrogate]",
+            readers.all()
+        )));
+    }
+    let path = base_dir.join(field.str()?);
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| field.err(format!("cannot read {}: {e}", path.display())))?;
+    let fitted = surrogate_file::from_toml(&text)
+        .map_err(|e| field.err(format!("{}: {e}", path.display())))?;
+    Ok(Some(Arc::new(fitted)))
+}
+
+/// The shell models' options of `[shell]` beyond the material: fixed values. Their defaults are
+/// reported (into `defaults`) where a shell model runs.
+pub(super) fn parse_shell_options(
+    table: &Table,
+    mut defaults: Option<&mut Vec<String>>,
+) -> Result<ShellOptions, StudyError> {
+    let mut opts = ShellOptions::default();
+    let mut default = |text: String| {
+        if let Some(d) = defaults.as_deref_mut() {
+            d.push(text);
+        }
+    };
+    match table.get("stiffness") {
+        Some(f) => {
+            let name = f.str()?;
+            opts.stiffness = ShellStiffness::from_name(name).ok_or_else(|| {
+                f.err(format!(
+                    "unknown stiffness \"{name}\" (allowed: {})",
+                    ShellStiffness::NAMES.join(", ")
+                ))
+            })?;
+        }
+        None => default(format!("shell.stiffness = {}", opts.stiffness.name())),
+    }
+    match table.get("shell_mass") {
+        Some(f) => {
+            opts.shell_mass_kg = parse_fixed(
+                &f,
+                &Quant::new("shell_mass", Quantity::MassOrWeight, Bounds::NonNegative),
+            )?
+        }
+        None => default("shell.shell_mass = 0 kg".to_owned()),
+    }
+    match table.get("chi") {
+        Some(f) => {
+            opts.chi = parse_fixed(
+                &f,
+                &Quant::new("chi", Quantity::Dimensionless, Bounds::OpenClosed(0.0, 1.0)),
+            )?
+        }
+        None => default(format!("shell.chi = {}", opts.chi)),
+    }
+    match table.get("dry_frequency") {
+        Some(f) => opts.dry_frequency = Some(parse_dry_frequency(&f)?),
+        None => default("shell.dry_frequency = none".to_owned()),
+    }
+    Ok(opts)
+}
+
+/// `dry_frequency = "340 Hz"`, `"10500 Hz/in"` (proportional to the gauge), or
+/// `{ table = [["0.032 in", "340 Hz"], ...] }` (per gauge, linear between the gauges).
+fn parse_dry_frequency(field: &Field) -> Result<DryFrequency, StudyError> {
+    let forms = "write a frequency (\"340 Hz\"), a frequency per unit of gauge (\"10500 Hz/in\"), \
+                 or { table = [[\"0.032 in\", \"340 Hz\"], ...] }";
+    match field.value {
+        Value::String(text) => {
+            // "Hz/in" is a frequency per gauge, "Hz" a frequency.
+            let per_gauge = text.contains('/');
+            let quantity = if per_gauge {
+                Quantity::FrequencyPerLength
+            } else {
+                Quantity::Frequency
+            };
+            let value = parse_fixed(
+                field,
+                &Quant::new("dry_frequency", quantity, Bounds::Positive),
+            )?;
+            Ok(if per_gauge {
+                DryFrequency::PerGauge(value)
+            } else {
+                DryFrequency::Value(value)
+            })
+        }
+        Value::Table(_) => {
+            let table = field.table()?;
+            table.only(&["table"], " in dry_frequency")?;
+            let rows_field = table
+                .get("table")
+                .ok_or_else(|| table.missing("table", forms))?;
+            let rows = rows_field.array()?;
+            if rows.is_empty() {
+                return Err(rows_field.err("needs at least one [gauge, frequency] pair"));
+            }
+            let mut points = Vec::with_capacity(rows.len());
+            for row in rows {
+                let pair = row.array()?;
+                if pair.len() != 2 {
+                    return Err(row.err(
+                        "expected a [gauge, frequency] pair, e.g. [\"0.032 in\", \"340 Hz\"]",
+                    ));
+                }
+                let h = parse_fixed(
+                    &pair[0],
+                    &Quant::new("gauge", Quantity::Length, Bounds::Positive),
+                )?;
+                let f = parse_fixed(
+                    &pair[1],
+                    &Quant::new("dry_frequency", Quantity::Frequency, Bounds::Positive),
+                )?;
+                if points.last().is_some_and(|&(h0, _): &(f64, f64)| h <= h0) {
+                    return Err(pair[0].err("gauges must increase from row to row"));
+                }
+                points.push((h, f));
+            }
+            Ok(DryFrequency::Table(points.into()))
+        }
+        _ => Err(field.err(format!("expected a string or a table; {forms}"))),
+    }
+}
+
+/// `[solver]`: the window, tolerances and method ([`SolverSettings`]). The ODE integrator's
+/// defaults are reported only where a model that uses it runs.
+fn parse_solver(
+    table: Option<Table>,
+    ode_models: bool,
+    defaults: &mut Vec<String>,
+) -> Result<SolverSettings, StudyError> {
+    let mut solver = SolverSettings::default();
+    let field = |key: &str| table.as_ref().and_then(|t| t.get(key));
+    if let Some(table) = &table {
+        table.only(
+            &["t_end", "rtol", "method", "ode_rtol", "thesis_replica"],
+            "",
+        )?;
+    }
+    match field("t_end") {
+        Some(f) => {
+            solver.t_end_s =
+                parse_fixed(&f, &Quant::new("t_end", Quantity::Time, Bounds::Positive))?
+        }
+        None => defaults.push(format!("solver.t_end = {} ms", solver.t_end_s * 1e3)),
+    }
+    match field("rtol") {
+        Some(f) => {
+            solver.rtol = parse_fixed(
+                &f,
+                &Quant::new(
+                    "rtol",
+                    Quantity::Dimensionless,
+                    Bounds::OpenClosed(0.0, 1e-2),
+                ),
+            )?
+        }
+        None => defaults.push(format!("solver.rtol = {:e}", solver.rtol)),
+    }
+    let names = METHODS.map(|(n, _)| n).join(", ");
+    match field("method") {
+        Some(f) => {
+            let name = f.str()?;
+            solver.rigid_method = METHODS
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, m)| *m)
+                .ok_or_else(|| f.err(format!("unknown method \"{name}\" (allowed: {names})")))?;
+        }
+        None => {
+            let name = METHODS
+                .iter()
+                .find(|(_, m)| *m == solver.rigid_method)
+                .map_or("?", |(n, _)| n);
+            defaults.push(format!("solver.method = {name}"));
+        }
+    }
+    // The ODE integrator's settings, reported as defaults only where a model uses it.
+    match field("ode_rtol") {
+        Some(f) => {
+            solver.ode_rtol = parse_fixed(
+                &f,
+                &Quant::new(
+                    "ode_rtol",
+                    Quantity::Dimensionless,
+                    Bounds::OpenClosed(0.0, 1e-2),
+                ),
+            )?
+        }
+        None if ode_models => defaults.push(format!("solver.ode_rtol = {:e}", solver.ode_rtol)),
+        None => {}
+    }
+    match field("thesis_replica") {
+        Some(f) => {
+            solver.thesis_replica = f
+                .value
+                .as_bool()
+                .ok_or_else(|| f.expected("true or false"))?;
+        }
+        None if ode_models => defaults.push("solver.thesis_replica = false".to_owned()),
+        None => {}
+    }
+    Ok(solver)
+}
+
+/// `[sph]`: the `sph` model's settings ([`SphSettings`]), fixed values. Their defaults are
+/// reported where a model that reads them runs; the table is refused where none does, as a
+/// setting that changes nothing would be.
+fn parse_sph(
+    root: &Table,
+    models: &[&ModelInfo],
+    defaults: &mut Vec<String>,
+) -> Result<SphSettings, StudyError> {
+    let mut s = SphSettings::default();
+    let readers = Readers::of(SettingsTable::Sph, models);
+    let sph_runs = !readers.running.is_empty();
+    let table = root.table("sph")?;
+    if let (Some(t), Some(field)) = (&table, root.get("sph")) {
+        t.only(&["resolution", "filter_cutoff", "sound_speed_factor"], "")?;
+        if !sph_runs {
+            return Err(field.err(format!(
+                "only the {} reads [sph]: add {} to models or remove [sph]",
+                readers.all(),
+                readers.quoted()
+            )));
+        }
+    }
+    if !sph_runs {
+        return Ok(s);
+    }
+    let field = |key: &str| table.as_ref().and_then(|t| t.get(key));
+    let quants = [
+        // Below 4 particles a wedge's half-width is not a shape; above 400 a 2-D tank
+        // passes the solver's particle limit.
+        Quant::new(
+            "resolution",
+            Quantity::Dimensionless,
+            Bounds::ClosedOpen(4.0, 400.0),
+        ),
+        Quant::new("filter_cutoff", Quantity::Frequency, Bounds::Positive),
+        // The issue's floor: a weakly-compressible fluid at 10 x its fastest flow varies in
+        // density by about 1 %.
+        Quant::new(
+            "sound_speed_factor",
+            Quantity::Dimensionless,
+            Bounds::ClosedOpen(10.0, 1e3),
+        ),
+    ];
+    let slots = [
+        &mut s.resolution,
+        &mut s.filter_cutoff_hz,
+        &mut s.sound_speed_factor,
+    ];
+    for (q, slot) in quants.iter().zip(slots) {
+        match field(q.name) {
+            Some(f) => *slot = parse_fixed(&f, q)?,
+            None => defaults.push(match q.quantity {
+                Quantity::Frequency => format!("sph.{} = {} Hz", q.name, slot),
+                _ => format!("sph.{} = {}", q.name, slot),
+            }),
+        }
+    }
+    Ok(s)
+}
