@@ -70,191 +70,192 @@ impl Footprints {
         }
         // Every body here is symmetric about its axis or its keel, so the sign of pitch is moot.
         let theta = pitch_deg.abs().to_radians();
-        let pitched = theta > 0.0;
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(format!("{name} {v} m must be positive"))
-            }
-        };
-        let deadrise_ok = |b: f64| {
-            if b.is_finite() && b > 0.0 && b < std::f64::consts::FRAC_PI_2 {
-                if theta < b {
-                    Ok(())
-                } else {
-                    Err(format!(
-                        "pitch {:.3} deg is not below the deadrise {:.3} deg: the flank would meet the \
-                         water flat or overhanging, outside momentum theory",
-                        theta.to_degrees(),
-                        b.to_degrees()
-                    ))
-                }
-            } else {
-                Err(format!(
-                    "deadrise {} deg must be in (0, 90) deg",
-                    b.to_degrees()
-                ))
-            }
-        };
-        let fp = |shape, depth_limit: f64, planar, breaks| Footprints {
-            shape,
-            depth_limit,
-            planar,
-            breaks,
-        };
-        Ok(match body {
+        match body {
             Body::Sphere { radius_m } => {
                 positive("radius", *radius_m)?;
-                fp(
-                    Shape::Circle { radius: *radius_m },
-                    *radius_m,
-                    false,
-                    vec![],
-                )
+                let shape = Shape::Circle { radius: *radius_m };
+                Ok(Footprints::of(shape, *radius_m, false, vec![]))
             }
             Body::Cylinder { radius_m, length_m } => {
                 positive("radius", *radius_m)?;
                 positive("length", *length_m)?;
-                fp(Shape::Circle { radius: *radius_m }, *radius_m, true, vec![])
+                let shape = Shape::Circle { radius: *radius_m };
+                Ok(Footprints::of(shape, *radius_m, true, vec![]))
             }
             Body::Capsule {
-                radius_m: r,
-                base_radius_m: rb,
-            } => {
-                positive("radius", *r)?;
-                positive("base radius", *rb)?;
-                if rb >= r {
-                    return Err(format!(
-                        "capsule base radius {rb} m must be below the sphere radius {r} m"
-                    ));
-                }
-                let z_base = -(r * r - rb * rb).sqrt(); // base plane, relative to the sphere centre
-                if !pitched {
-                    fp(Shape::Circle { radius: *r }, r + z_base, false, vec![])
-                } else {
-                    let (sin_t, cos_t) = theta.sin_cos();
-                    let half_angle = (rb / r).asin();
-                    // First contact: the sphere's lowest point while it lies on the segment,
-                    // otherwise the lowest point of the rim (a knuckle entry).
-                    let h_low = if theta <= half_angle {
-                        -r
-                    } else {
-                        z_base * cos_t - rb * sin_t
-                    };
-                    let h_rim_high = z_base * cos_t + rb * sin_t;
-                    // The section grows while the plane rises over the dish, then shrinks as
-                    // the base plane clips it ever more (to nothing at the high rim): it is
-                    // unimodal, and held from its largest value on.
-                    let full = h_rim_high - h_low;
-                    let (depth_of_largest, _) = crate::numeric::maximize(
-                        |y| pitched_capsule(*r, z_base, sin_t, cos_t, h_low + y).r,
-                        0.0,
-                        full,
-                        1e-13 * full,
-                    );
-                    let shape = Shape::PitchedCapsule {
-                        radius: *r,
-                        z_base,
-                        sin_t,
-                        cos_t,
-                        h_low,
-                    };
-                    fp(shape, depth_of_largest, false, vec![])
-                }
-            }
-            Body::Wedge {
-                deadrise_rad: b,
-                length_m,
-            } => {
-                deadrise_ok(*b)?;
-                positive("length", *length_m)?;
-                // Each flank of the pitched wedge has its own deadrise; a flank steeper than
-                // vertical is not wetted beyond the keel.
-                let k = 0.5 * (1.0 / (b - theta).tan() + (1.0 / (b + theta).tan()).max(0.0));
-                fp(Shape::Linear { k }, f64::INFINITY, true, vec![])
-            }
-            Body::Cone {
-                deadrise_rad: b,
-                nose_radius_m: rn,
+                radius_m,
                 base_radius_m,
-            } => {
-                deadrise_ok(*b)?;
-                if !(rn.is_finite() && *rn >= 0.0) {
-                    return Err(format!("nose radius {rn} m must be zero or positive"));
-                }
-                if let Some(rb) = base_radius_m {
-                    positive("base radius", *rb)?;
-                }
-                let cot_b = 1.0 / b.tan();
-                let (r_t, y_t) = (rn * b.sin(), rn * (1.0 - b.cos()));
-                if base_radius_m.is_some_and(|rb| rb <= r_t) {
-                    return Err(format!(
-                        "cone base radius must exceed the nose's tangent radius {r_t} m"
-                    ));
-                }
-                // Height of the base rim above the nose along the axis.
-                let z_base = base_radius_m.map(|rb| y_t + (rb - r_t) / cot_b);
-                if *rn == 0.0 {
-                    // Section of a cone by a plane tilted theta from its base: an ellipse of
-                    // area pi y^2 tan^2(alpha) / (cos^2 t - tan^2(alpha) sin^2 t)^(3/2), alpha the
-                    // half-angle (tan alpha = cot beta).
-                    let (s, c) = theta.sin_cos();
-                    let q = c * c - cot_b * cot_b * s * s;
-                    let k = cot_b / q.powf(0.75);
-                    let limit = z_base
-                        .zip(*base_radius_m)
-                        .map_or(f64::INFINITY, |(z, rb)| z * c - rb * s);
-                    fp(Shape::Linear { k }, limit, false, vec![])
-                } else if !pitched {
-                    let shape = Shape::NoseCone {
-                        nose: *rn,
-                        y_t,
-                        r_t,
-                        cot_b,
-                    };
-                    fp(shape, z_base.unwrap_or(f64::INFINITY), false, vec![y_t])
-                } else {
-                    let profile = RevolutionProfile::NoseCone {
-                        nose: *rn,
-                        y_t,
-                        r_t,
-                        cot_b,
-                    };
-                    let z_top = z_base.unwrap_or_else(|| {
-                        // Unbounded flank: far enough that no point of the section the run can
-                        // reach is cut (a point at height H above the nose satisfies
-                        // z (cos t - cot b sin t) <= H + (r_t - y_t cot b) sin t).
-                        let (s, c) = theta.sin_cos();
-                        2.0 * (y_reach + rn + (r_t - y_t * cot_b).abs() * s) / (c - cot_b * s)
-                            + 2.0 * rn
-                    });
-                    let rev = Revolution::new(profile, z_top, theta);
-                    let limit = rev.depth_limit();
-                    fp(Shape::Revolution(rev), limit, false, vec![])
-                }
-            }
-            Body::Profile { points } => {
-                check_profile(points)?;
-                let z_top = points[points.len() - 1].0;
-                if !pitched {
-                    let breaks = points[1..points.len() - 1].iter().map(|p| p.0).collect();
-                    fp(
-                        Shape::Table {
-                            points: points.clone(),
-                        },
-                        z_top,
-                        false,
-                        breaks,
-                    )
-                } else {
-                    let rev =
-                        Revolution::new(RevolutionProfile::Table(points.clone()), z_top, theta);
-                    let limit = rev.depth_limit();
-                    fp(Shape::Revolution(rev), limit, false, vec![])
-                }
-            }
-        })
+            } => Footprints::capsule(*radius_m, *base_radius_m, theta),
+            Body::Wedge {
+                deadrise_rad,
+                length_m,
+            } => Footprints::wedge(*deadrise_rad, *length_m, theta),
+            Body::Cone {
+                deadrise_rad,
+                nose_radius_m,
+                base_radius_m,
+            } => Footprints::cone(
+                *deadrise_rad,
+                *nose_radius_m,
+                *base_radius_m,
+                theta,
+                y_reach,
+            ),
+            Body::Profile { points } => Footprints::profile(points, theta),
+        }
+    }
+
+    fn of(shape: Shape, depth_limit: f64, planar: bool, breaks: Vec<f64>) -> Footprints {
+        Footprints {
+            shape,
+            depth_limit,
+            planar,
+            breaks,
+        }
+    }
+
+    /// A spherical segment of radius r cut at base radius rb, pitched by theta (rad).
+    fn capsule(r: f64, rb: f64, theta: f64) -> Result<Footprints, String> {
+        positive("radius", r)?;
+        positive("base radius", rb)?;
+        if rb >= r {
+            return Err(format!(
+                "capsule base radius {rb} m must be below the sphere radius {r} m"
+            ));
+        }
+        let z_base = -(r * r - rb * rb).sqrt(); // base plane, relative to the sphere centre
+        if theta == 0.0 {
+            return Ok(Footprints::of(
+                Shape::Circle { radius: r },
+                r + z_base,
+                false,
+                vec![],
+            ));
+        }
+        let (sin_t, cos_t) = theta.sin_cos();
+        let half_angle = (rb / r).asin();
+        // First contact: the sphere's lowest point while it lies on the segment, otherwise the
+        // lowest point of the rim (a knuckle entry).
+        let h_low = if theta <= half_angle {
+            -r
+        } else {
+            z_base * cos_t - rb * sin_t
+        };
+        let h_rim_high = z_base * cos_t + rb * sin_t;
+        // The section grows while the plane rises over the dish, then shrinks as the base plane
+        // clips it ever more (to nothing at the high rim): it is unimodal, and held from its
+        // largest value on.
+        let full = h_rim_high - h_low;
+        let (depth_of_largest, _) = crate::numeric::maximize(
+            |y| pitched_capsule(r, z_base, sin_t, cos_t, h_low + y).r,
+            0.0,
+            full,
+            1e-13 * full,
+        );
+        let shape = Shape::PitchedCapsule {
+            radius: r,
+            z_base,
+            sin_t,
+            cos_t,
+            h_low,
+        };
+        Ok(Footprints::of(shape, depth_of_largest, false, vec![]))
+    }
+
+    /// A 2-D wedge of deadrise b, rolled by theta (rad).
+    fn wedge(b: f64, length_m: f64, theta: f64) -> Result<Footprints, String> {
+        check_deadrise(b, theta)?;
+        positive("length", length_m)?;
+        // Each flank of the pitched wedge has its own deadrise; a flank steeper than vertical
+        // is not wetted beyond the keel.
+        let k = 0.5 * (1.0 / (b - theta).tan() + (1.0 / (b + theta).tan()).max(0.0));
+        Ok(Footprints::of(
+            Shape::Linear { k },
+            f64::INFINITY,
+            true,
+            vec![],
+        ))
+    }
+
+    /// A cone of deadrise b with a nose of radius rn (0 for a sharp cone), its flank ending at
+    /// `base_radius_m` or unbounded, pitched by theta (rad).
+    fn cone(
+        b: f64,
+        rn: f64,
+        base_radius_m: Option<f64>,
+        theta: f64,
+        y_reach: f64,
+    ) -> Result<Footprints, String> {
+        check_deadrise(b, theta)?;
+        if !(rn.is_finite() && rn >= 0.0) {
+            return Err(format!("nose radius {rn} m must be zero or positive"));
+        }
+        if let Some(rb) = base_radius_m {
+            positive("base radius", rb)?;
+        }
+        let cot_b = 1.0 / b.tan();
+        let (r_t, y_t) = (rn * b.sin(), rn * (1.0 - b.cos()));
+        if base_radius_m.is_some_and(|rb| rb <= r_t) {
+            return Err(format!(
+                "cone base radius must exceed the nose's tangent radius {r_t} m"
+            ));
+        }
+        // Height of the base rim above the nose along the axis.
+        let z_base = base_radius_m.map(|rb| y_t + (rb - r_t) / cot_b);
+        if rn == 0.0 {
+            // Section of a cone by a plane tilted theta from its base: an ellipse of area
+            // pi y^2 tan^2(alpha) / (cos^2 t - tan^2(alpha) sin^2 t)^(3/2), alpha the half-angle
+            // (tan alpha = cot beta).
+            let (s, c) = theta.sin_cos();
+            let q = c * c - cot_b * cot_b * s * s;
+            let k = cot_b / q.powf(0.75);
+            let limit = z_base
+                .zip(base_radius_m)
+                .map_or(f64::INFINITY, |(z, rb)| z * c - rb * s);
+            return Ok(Footprints::of(Shape::Linear { k }, limit, false, vec![]));
+        }
+        if theta == 0.0 {
+            let shape = Shape::NoseCone {
+                nose: rn,
+                y_t,
+                r_t,
+                cot_b,
+            };
+            let limit = z_base.unwrap_or(f64::INFINITY);
+            return Ok(Footprints::of(shape, limit, false, vec![y_t]));
+        }
+        let profile = RevolutionProfile::NoseCone {
+            nose: rn,
+            y_t,
+            r_t,
+            cot_b,
+        };
+        let z_top = z_base.unwrap_or_else(|| {
+            // Unbounded flank: far enough that no point of the section the run can reach is
+            // cut (a point at height H above the nose satisfies
+            // z (cos t - cot b sin t) <= H + (r_t - y_t cot b) sin t).
+            let (s, c) = theta.sin_cos();
+            2.0 * (y_reach + rn + (r_t - y_t * cot_b).abs() * s) / (c - cot_b * s) + 2.0 * rn
+        });
+        let rev = Revolution::new(profile, z_top, theta);
+        let limit = rev.depth_limit();
+        Ok(Footprints::of(Shape::Revolution(rev), limit, false, vec![]))
+    }
+
+    /// A body of revolution given by its (z, r) points, pitched by theta (rad).
+    fn profile(points: &Arc<[(f64, f64)]>, theta: f64) -> Result<Footprints, String> {
+        check_profile(points)?;
+        let z_top = points[points.len() - 1].0;
+        if theta == 0.0 {
+            let breaks = points[1..points.len() - 1].iter().map(|p| p.0).collect();
+            let shape = Shape::Table {
+                points: points.clone(),
+            };
+            return Ok(Footprints::of(shape, z_top, false, breaks));
+        }
+        let rev = Revolution::new(RevolutionProfile::Table(points.clone()), z_top, theta);
+        let limit = rev.depth_limit();
+        Ok(Footprints::of(Shape::Revolution(rev), limit, false, vec![]))
     }
 
     /// True for 2-D bodies (the footprint is a half-width per unit length).
@@ -292,6 +293,12 @@ impl Footprints {
                 slope: 0.0,
             };
         }
+        self.unheld(y)
+    }
+
+    /// The footprint at depth y >= 0 as if it were never held: the shape's own r(y).
+    #[inline]
+    fn unheld(&self, y: f64) -> Footprint {
         match &self.shape {
             Shape::Circle { radius } => circle(*radius, y),
             Shape::Linear { k } => Footprint {
@@ -325,35 +332,42 @@ impl Footprints {
         }
     }
 
+    /// The shape's own r(y), for the depth it is held from: infinite for an unbounded body
+    /// (depth limit infinity) whatever the shape's formula would give there.
     fn radius_unheld(&self, y: f64) -> f64 {
         if y.is_infinite() {
             return f64::INFINITY;
         }
-        match &self.shape {
-            Shape::Circle { radius } => circle(*radius, y).r,
-            Shape::Linear { k } => k * y,
-            Shape::NoseCone {
-                nose,
-                y_t,
-                r_t,
-                cot_b,
-            } => {
-                if y < *y_t {
-                    circle(*nose, y).r
-                } else {
-                    r_t + (y - y_t) * cot_b
-                }
-            }
-            Shape::PitchedCapsule {
-                radius,
-                z_base,
-                sin_t,
-                cos_t,
-                h_low,
-            } => pitched_capsule(*radius, *z_base, *sin_t, *cos_t, h_low + y).r,
-            Shape::Table { points } => table(points, y).r,
-            Shape::Revolution(rev) => rev.footprint(y).r,
+        self.unheld(y).r
+    }
+}
+
+fn positive(name: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{name} {v} m must be positive"))
+    }
+}
+
+/// A deadrise in (0, 90) deg that the pitch theta (rad) stays below.
+fn check_deadrise(b: f64, theta: f64) -> Result<(), String> {
+    if b.is_finite() && b > 0.0 && b < std::f64::consts::FRAC_PI_2 {
+        if theta < b {
+            Ok(())
+        } else {
+            Err(format!(
+                "pitch {:.3} deg is not below the deadrise {:.3} deg: the flank would meet the \
+                 water flat or overhanging, outside momentum theory",
+                theta.to_degrees(),
+                b.to_degrees()
+            ))
         }
+    } else {
+        Err(format!(
+            "deadrise {} deg must be in (0, 90) deg",
+            b.to_degrees()
+        ))
     }
 }
 

@@ -1,17 +1,23 @@
 //! Bingman's flexible spherical shell entering water (Section II, eq. 2.17-2.46, Appendix B):
 //! a rigid mass on a spring K(y) (the shell) against the virtual mass of water.
 //!
-//! `stiffness` holds the shell's spring laws and buckling limits; `model` the two formulations
-//! (`shell-2dof`, eq. 2.42-2.43, and `shell-2dof-wet`, eq. 2.44-2.45), their converged
-//! integration and the replica of the 1967 Runge-Kutta program.
+//! `stiffness` holds the shell's spring laws and buckling limits; `model` the model type, its
+//! two formulations (`shell-2dof`, eq. 2.42-2.43, and `shell-2dof-wet`, eq. 2.44-2.45) and the
+//! physics they share. The converged integration is in `problem` (validation and the runs),
+//! `rhs` (the right-hand side and the outputs at a state) and `events` (peaks and zero
+//! crossings on the dense output); `replica` is the 1967 Runge-Kutta program.
 
 pub mod cases;
+mod events;
 pub mod model;
+mod problem;
+mod replica;
+mod rhs;
 pub mod stiffness;
 
 pub use crate::rigid::shock_duration_s;
 
-pub use model::{
-    Formulation, ReplicaRow, Shell, ShellPoint, ShellProblem, ShellSolution, THESIS_STEP, Trace,
-    Wetted,
-};
+pub use events::Trace;
+pub use model::{Formulation, ReplicaRow, Shell, ShellPoint, ShellSolution};
+pub use problem::{ShellProblem, Wetted};
+pub use replica::THESIS_STEP;

@@ -1,0 +1,607 @@
+//! Explicit Runge-Kutta integration of the small ODE systems of the flexible-shell models:
+//! Dormand & Prince's 8(5,3) pair (Hairer's DOP853) with error control and its seventh-order
+//! dense output, and the classic fixed-step fourth-order step that Bingman's 1967 program used
+//! (kept to replicate it).
+//!
+//! Why DOP853 rather than a 5(4) pair: the shell's solution is an oscillation of 4 to 12 cycles
+//! in the window, whose late peaks carry the phase error of all the cycles before. To converge
+//! them to 1e-6, DOPRI5 needed about 1,600 evaluations per run (48 steps a cycle), DOP853 about
+//! 900 (9 steps a cycle, 16 evaluations a step with the dense output): measured on the thesis
+//! case, the cost of a run is its evaluation count.
+//!
+//! Written here rather than pulled in: the maintained Rust crates (ode_solvers, russell_ode,
+//! differential-equations) bring nalgebra or their own vector types, store the solution in
+//! vectors, and would add dependencies to a crate that has only thiserror. A 4-state system
+//! needs none of that: the state is a `[f64; N]` on the stack, each accepted step is handed to
+//! the caller as a `Dense` interpolant (where the caller locates peaks and zero crossings), and
+//! nothing is allocated per step.
+
+use std::ops::ControlFlow;
+
+mod dense;
+mod tableau;
+
+pub use dense::{Dense, Step};
+
+/// Why an integration stopped short of its end.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum OdeError {
+    /// The right-hand side returned a non-finite value (or the solution blew up) at `t`.
+    #[error("non-finite state or derivative at t = {t:e}")]
+    NonFinite {
+        /// Where.
+        t: f64,
+    },
+    /// The step size fell below the roundoff of t: the error test cannot be met there.
+    #[error("step size collapsed to {h:e} at t = {t:e}")]
+    StepSizeTooSmall {
+        /// Where.
+        t: f64,
+        /// The step that was rejected.
+        h: f64,
+    },
+    /// More than `max_steps` steps (accepted and rejected) were needed.
+    #[error("more than {max_steps} steps needed, stopped at t = {t:e}")]
+    TooManySteps {
+        /// Where.
+        t: f64,
+        /// The limit.
+        max_steps: u32,
+    },
+}
+
+/// Error control of the adaptive integrator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerance<const N: usize> {
+    /// Relative tolerance. The local error of component i must stay below
+    /// `atol[i] + rtol * m_i`, where m_i is the largest |y_i| the solution has had so far
+    /// (this step's ends included): an error relative to the component's size, which stays
+    /// meaningful where a component crosses zero (a deflection oscillating about zero).
+    pub rtol: f64,
+    /// Absolute floor of the error per component, in its unit; it only matters while a
+    /// component has been no larger than `atol / rtol` (the first instants of a start from rest).
+    pub atol: [f64; N],
+    /// Largest step. Default: the whole interval.
+    pub h_max: f64,
+    /// Most steps (accepted plus rejected) before `TooManySteps`.
+    pub max_steps: u32,
+}
+
+impl<const N: usize> Tolerance<N> {
+    /// A tolerance with `rtol`, an absolute floor `atol` (same for every component), no step
+    /// limit but the interval, and at most 100,000 steps.
+    pub fn new(rtol: f64, atol: [f64; N]) -> Self {
+        Tolerance {
+            rtol,
+            atol,
+            h_max: f64::INFINITY,
+            max_steps: 100_000,
+        }
+    }
+}
+
+/// How hard an integration worked: snapshot these in tests so a regression in effort shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps.
+    pub accepted: u32,
+    /// Rejected steps.
+    pub rejected: u32,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u32,
+}
+
+/// y + h * sum(a_j k_j), component-wise: term by term, so that each is one vector operation.
+#[inline(always)]
+fn axpy<const N: usize, const M: usize>(
+    y: &[f64; N],
+    h: f64,
+    terms: [(f64, &[f64; N]); M],
+) -> [f64; N] {
+    let mut out = *y;
+    for (a, k) in terms {
+        let ha = h * a;
+        for i in 0..N {
+            out[i] += ha * k[i];
+        }
+    }
+    out
+}
+
+fn finite<const N: usize>(y: &[f64; N]) -> bool {
+    y.iter().all(|v| v.is_finite())
+}
+
+// Hairer's step-size control: safety factor, and the most a step may shrink or grow.
+const SAFE: f64 = 0.9;
+const FAC_MIN: f64 = 0.333;
+const FAC_MAX: f64 = 6.0;
+
+/// Integrate y' = f(t, y) from (t0, y0) to t_end with DOP853: Hairer's error estimate (the
+/// fifth-order estimate damped by the third-order one) and step control (safety 0.9, the step
+/// may shrink to 1/3 or grow sixfold, no growth right after a rejection). Every accepted step
+/// is passed to `on_step` as a `Step` (whose dense output its `dense` builds on request) with
+/// its end state; `ControlFlow::Break` stops the integration there (not an error). The last
+/// step ends exactly at t_end. `h0` is the first trial step; the controller corrects a poor
+/// guess within a few rejections. An accepted step costs 12 evaluations of f (12 stages, the
+/// last reused as the next step's first; its dense output 3 more, counted by the caller), a
+/// rejected one 11.
+///
+/// ```
+/// use splash_models::ode::{dop853, Tolerance};
+/// use std::ops::ControlFlow;
+/// // y'' = -y from (1, 0): cos t.
+/// let mut end = [0.0; 2];
+/// let stats = dop853(|_, y: &[f64; 2]| [y[1], -y[0]], 0.0, [1.0, 0.0], 1.0, 1e-3,
+///     &Tolerance::new(1e-10, [1e-12; 2]), |_, y| { end = *y; ControlFlow::Continue(()) })
+///     .unwrap();
+/// assert!((end[0] - 1f64.cos()).abs() < 1e-9);
+/// assert_eq!(stats.rhs_evals, 1 + 12 * stats.accepted + 11 * stats.rejected);
+/// ```
+pub fn dop853<const N: usize>(
+    f: impl Fn(f64, &[f64; N]) -> [f64; N],
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    h0: f64,
+    tol: &Tolerance<N>,
+    mut on_step: impl FnMut(&Step<N>, &[f64; N]) -> ControlFlow<()>,
+) -> Result<Stats, OdeError> {
+    let mut stats = Stats::default();
+    let (mut t, mut y) = (t0, y0);
+    let mut k1 = f(t, &y);
+    stats.rhs_evals += 1;
+    if !finite(&k1) || !finite(&y) {
+        return Err(OdeError::NonFinite { t });
+    }
+    let span = t_end - t0;
+    let mut ctl = Controller {
+        h: h0.min(tol.h_max).min(span),
+        last_rejected: false,
+        non_finite: false,
+    };
+    let mut peak = y.map(f64::abs);
+    while t < t_end {
+        if stats.accepted + stats.rejected >= tol.max_steps {
+            return Err(OdeError::TooManySteps {
+                t,
+                max_steps: tol.max_steps,
+            });
+        }
+        let last = t + 1.01 * ctl.h >= t_end;
+        if last {
+            ctl.h = t_end - t;
+        }
+        let h = ctl.h;
+        if h <= 8.0 * f64::EPSILON * t.abs().max(span) {
+            return Err(if ctl.non_finite {
+                OdeError::NonFinite { t }
+            } else {
+                OdeError::StepSizeTooSmall { t, h }
+            });
+        }
+        let t1 = if last { t_end } else { t + h };
+        let k = stages(&f, t, &y, h, t1, &k1);
+        stats.rhs_evals += 11;
+        let (y1, err) = trial(&y, h, &k1, &k, &peak, tol);
+        let ok = finite(&k.k12) && finite(&y1);
+        if !ok || !err.is_finite() {
+            ctl.reject_non_finite(&mut stats);
+            continue;
+        }
+        // err^(1/8): three square roots.
+        let fac11 = err.sqrt().sqrt().sqrt();
+        if err > 1.0 {
+            ctl.reject(fac11, &mut stats);
+            continue;
+        }
+        let k13 = f(t1, &y1);
+        stats.rhs_evals += 1;
+        if !finite(&k13) {
+            ctl.reject_non_finite(&mut stats);
+            continue;
+        }
+        for i in 0..N {
+            peak[i] = peak[i].max(y1[i].abs());
+        }
+        let fac = ctl.accepted_divisor(fac11);
+        stats.accepted += 1;
+        let Stages {
+            k6,
+            k7,
+            k8,
+            k9,
+            k10,
+            k11,
+            k12,
+        } = k;
+        let step = Step {
+            t0: t,
+            h,
+            y0: y,
+            y1,
+            k: [k1, k6, k7, k8, k9, k10, k11, k12, k13],
+        };
+        t = t1;
+        y = y1;
+        k1 = k13;
+        ctl.last_rejected = false;
+        if on_step(&step, &y).is_break() {
+            break;
+        }
+        ctl.h = (h / fac).min(tol.h_max);
+    }
+    Ok(stats)
+}
+
+/// The stages of a DOP853 step past the first that its solution, its error estimate and its
+/// dense output read (k2 to k5 only feed the later stages).
+struct Stages<const N: usize> {
+    k6: [f64; N],
+    k7: [f64; N],
+    k8: [f64; N],
+    k9: [f64; N],
+    k10: [f64; N],
+    k11: [f64; N],
+    k12: [f64; N],
+}
+
+/// Stages 2 to 12 of the step h from (t, y) whose first stage is k1; the twelfth is taken at
+/// t1, which is t_end itself on the last step so that the step ends there exactly. Eleven
+/// evaluations of f.
+#[inline(always)]
+fn stages<const N: usize>(
+    f: &impl Fn(f64, &[f64; N]) -> [f64; N],
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+    t1: f64,
+    k1: &[f64; N],
+) -> Stages<N> {
+    use tableau::*;
+    let k2 = f(t + C2 * h, &axpy(y, h, [(A21, k1)]));
+    let k3 = f(t + C3 * h, &axpy(y, h, [(A31, k1), (A32, &k2)]));
+    let k4 = f(t + C4 * h, &axpy(y, h, [(A41, k1), (A43, &k3)]));
+    let k5 = f(t + C5 * h, &axpy(y, h, [(A51, k1), (A53, &k3), (A54, &k4)]));
+    let k6 = f(t + C6 * h, &axpy(y, h, [(A61, k1), (A64, &k4), (A65, &k5)]));
+    let k7 = f(
+        t + C7 * h,
+        &axpy(y, h, [(A71, k1), (A74, &k4), (A75, &k5), (A76, &k6)]),
+    );
+    let k8 = f(
+        t + C8 * h,
+        &axpy(
+            y,
+            h,
+            [(A81, k1), (A84, &k4), (A85, &k5), (A86, &k6), (A87, &k7)],
+        ),
+    );
+    let k9 = f(
+        t + C9 * h,
+        &axpy(
+            y,
+            h,
+            [
+                (A91, k1),
+                (A94, &k4),
+                (A95, &k5),
+                (A96, &k6),
+                (A97, &k7),
+                (A98, &k8),
+            ],
+        ),
+    );
+    let k10 = f(
+        t + C10 * h,
+        &axpy(
+            y,
+            h,
+            [
+                (A101, k1),
+                (A104, &k4),
+                (A105, &k5),
+                (A106, &k6),
+                (A107, &k7),
+                (A108, &k8),
+                (A109, &k9),
+            ],
+        ),
+    );
+    let k11 = f(
+        t + C11 * h,
+        &axpy(
+            y,
+            h,
+            [
+                (A111, k1),
+                (A114, &k4),
+                (A115, &k5),
+                (A116, &k6),
+                (A117, &k7),
+                (A118, &k8),
+                (A119, &k9),
+                (A1110, &k10),
+            ],
+        ),
+    );
+    let k12 = f(
+        t1,
+        &axpy(
+            y,
+            h,
+            [
+                (A121, k1),
+                (A124, &k4),
+                (A125, &k5),
+                (A126, &k6),
+                (A127, &k7),
+                (A128, &k8),
+                (A129, &k9),
+                (A1210, &k10),
+                (A1211, &k11),
+            ],
+        ),
+    );
+    Stages {
+        k6,
+        k7,
+        k8,
+        k9,
+        k10,
+        k11,
+        k12,
+    }
+}
+
+/// The eighth-order end state of the trial step h from y, and Hairer's error norm of it (the
+/// fifth-order estimate damped by the third-order one, each component against its
+/// `Tolerance`, whose size counts this step's ends); at most 1 passes.
+#[inline(always)]
+fn trial<const N: usize>(
+    y: &[f64; N],
+    h: f64,
+    k1: &[f64; N],
+    k: &Stages<N>,
+    peak: &[f64; N],
+    tol: &Tolerance<N>,
+) -> ([f64; N], f64) {
+    use tableau::*;
+    let Stages {
+        k6,
+        k7,
+        k8,
+        k9,
+        k10,
+        k11,
+        k12,
+    } = k;
+    let mut slope = [0.0; N];
+    let mut y1 = *y;
+    let (mut err5, mut err3) = (0.0, 0.0);
+    for i in 0..N {
+        slope[i] = B1 * k1[i]
+            + B6 * k6[i]
+            + B7 * k7[i]
+            + B8 * k8[i]
+            + B9 * k9[i]
+            + B10 * k10[i]
+            + B11 * k11[i]
+            + B12 * k12[i];
+        y1[i] = y[i] + h * slope[i];
+        let size = peak[i].max(y[i].abs()).max(y1[i].abs());
+        let sc = tol.atol[i] + tol.rtol * size;
+        let e3 = slope[i] - BH1 * k1[i] - BH2 * k9[i] - BH3 * k12[i];
+        let e5 = ER1 * k1[i]
+            + ER6 * k6[i]
+            + ER7 * k7[i]
+            + ER8 * k8[i]
+            + ER9 * k9[i]
+            + ER10 * k10[i]
+            + ER11 * k11[i]
+            + ER12 * k12[i];
+        err3 += (e3 / sc) * (e3 / sc);
+        err5 += (e5 / sc) * (e5 / sc);
+    }
+    let mut deno = err5 + 0.01 * err3;
+    if deno <= 0.0 {
+        deno = 1.0;
+    }
+    let err = h * err5 * (1.0 / (N as f64 * deno)).sqrt();
+    (y1, err)
+}
+
+/// The step size between steps, and why the last trial failed.
+struct Controller {
+    h: f64,
+    last_rejected: bool,
+    /// The last rejection was for a non-finite value: a step that then collapses reports that
+    /// rather than a step size too small.
+    non_finite: bool,
+}
+
+impl Controller {
+    /// A non-finite stage or state: retry at a third of the step.
+    #[inline(always)]
+    fn reject_non_finite(&mut self, stats: &mut Stats) {
+        stats.rejected += 1;
+        self.h *= FAC_MIN;
+        self.last_rejected = true;
+        self.non_finite = true;
+    }
+
+    /// An error test failed by err = fac11^8: shrink by at most FAC_MIN.
+    #[inline(always)]
+    fn reject(&mut self, fac11: f64, stats: &mut Stats) {
+        stats.rejected += 1;
+        self.h /= (fac11 / SAFE).min(1.0 / FAC_MIN);
+        self.last_rejected = true;
+        self.non_finite = false;
+    }
+
+    /// What the next step's size divides the accepted one by: at most FAC_MAX growth, and none
+    /// right after a rejection.
+    #[inline(always)]
+    fn accepted_divisor(&self, fac11: f64) -> f64 {
+        let mut fac = (fac11 / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+        if self.last_rejected {
+            fac = fac.max(1.0);
+        }
+        fac
+    }
+}
+
+/// One classic fourth-order Runge-Kutta step (the "standard" Runge-Kutta of the AFIT aid
+/// program) from (t, y) with step h, given the first stage k1 = f(t, y): the caller supplies it
+/// so that a start can be special-cased as the 1967 program's was. Three evaluations of f.
+pub fn rk4_step<const N: usize>(
+    mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+    k1: &[f64; N],
+) -> [f64; N] {
+    let k2 = f(t + 0.5 * h, &axpy(y, h, [(0.5, k1)]));
+    let k3 = f(t + 0.5 * h, &axpy(y, h, [(0.5, &k2)]));
+    let k4 = f(t + h, &axpy(y, h, [(1.0, &k3)]));
+    axpy(
+        y,
+        h,
+        [
+            (1.0 / 6.0, k1),
+            (1.0 / 3.0, &k2),
+            (1.0 / 3.0, &k3),
+            (1.0 / 6.0, &k4),
+        ],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn oscillator(_: f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], -y[0]]
+    }
+
+    /// Integrate cos/sin to t_end and return (end state, stats, every dense step).
+    fn run(rtol: f64, t_end: f64) -> ([f64; 2], Stats, Vec<Dense<2>>) {
+        let mut steps = vec![];
+        let mut end = [0.0; 2];
+        let stats = dop853(
+            oscillator,
+            0.0,
+            [1.0, 0.0],
+            t_end,
+            0.01,
+            &Tolerance::new(rtol, [0.0; 2]),
+            |d, y| {
+                assert_eq!(d.y1(), *y);
+                steps.push(d.dense(oscillator));
+                end = *y;
+                ControlFlow::Continue(())
+            },
+        )
+        .unwrap();
+        (end, stats, steps)
+    }
+
+    #[test]
+    fn global_error_follows_the_tolerance() {
+        // Ten periods: the global error is within a small multiple of rtol and falls with it.
+        let t_end = 20.0 * std::f64::consts::PI;
+        let mut last_err = f64::INFINITY;
+        for rtol in [1e-6, 1e-8, 1e-10, 1e-12] {
+            let (y, stats, steps) = run(rtol, t_end);
+            let err = (y[0] - t_end.cos()).abs().max((y[1] + t_end.sin()).abs());
+            assert!(err < 100.0 * rtol, "rtol {rtol}: error {err}");
+            assert!(err < last_err);
+            last_err = err;
+            assert_eq!(steps.last().unwrap().t1(), t_end, "ends exactly at t_end");
+            assert_eq!(
+                stats.rhs_evals,
+                1 + 12 * stats.accepted + 11 * stats.rejected
+            );
+        }
+    }
+
+    #[test]
+    fn step_count_scales_as_the_eighth_root_of_the_tolerance() {
+        let t_end = 20.0 * std::f64::consts::PI;
+        let (_, a, _) = run(1e-5, t_end);
+        let (_, b, _) = run(1e-13, t_end);
+        // 10^(8/8) = 10 times as many steps for 10^8 times the accuracy, give or take.
+        let ratio = b.accepted as f64 / a.accepted as f64;
+        assert!((6.0..14.0).contains(&ratio), "{a:?} {b:?}");
+    }
+
+    #[test]
+    fn dense_output_is_as_accurate_as_the_steps() {
+        let (_, _, steps) = run(1e-10, 10.0);
+        let mut worst = 0.0f64;
+        for d in &steps {
+            for s in [0.1, 0.37, 0.5, 0.81] {
+                let t = d.t0() + s * (d.t1() - d.t0());
+                let y = d.at(t);
+                worst = worst
+                    .max((y[0] - t.cos()).abs())
+                    .max((y[1] + t.sin()).abs());
+            }
+            assert_eq!(d.at(d.t0()), d.y0());
+            let t = 0.3 * d.t0() + 0.7 * d.t1();
+            assert_eq!(d.component(1, t), d.at(t)[1]);
+        }
+        assert!(worst < 1e-9, "interpolation error {worst}");
+    }
+
+    #[test]
+    fn break_stops_early_and_nan_is_an_error() {
+        let mut n = 0;
+        let stats = dop853(
+            oscillator,
+            0.0,
+            [1.0, 0.0],
+            100.0,
+            0.1,
+            &Tolerance::new(1e-8, [0.0; 2]),
+            |_, _| {
+                n += 1;
+                if n == 3 {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            },
+        )
+        .unwrap();
+        assert_eq!(stats.accepted, 3);
+        let e = dop853(
+            |t, _: &[f64; 1]| [if t > 0.5 { f64::NAN } else { 1.0 }],
+            0.0,
+            [0.0],
+            1.0,
+            0.1,
+            &Tolerance::new(1e-8, [1e-8]),
+            |_, _| ControlFlow::Continue(()),
+        );
+        assert!(
+            matches!(e, Err(OdeError::NonFinite { t }) if (t - 0.5).abs() < 1e-9),
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn rk4_is_fourth_order() {
+        // y' = y over [0, 1]: halving h cuts the error about 16 times.
+        let err = |n: u32| {
+            let h = 1.0 / n as f64;
+            let mut y = [1.0];
+            for i in 0..n {
+                let t = i as f64 * h;
+                y = rk4_step(|_, y: &[f64; 1]| *y, t, &y, h, &y.clone());
+            }
+            (y[0] - 1f64.exp()).abs()
+        };
+        let ratio = err(20) / err(40);
+        assert!((15.0..17.0).contains(&ratio), "{ratio}");
+    }
+}
