@@ -124,6 +124,11 @@ pub enum InputDefault {
 pub struct InputSpec {
     /// Which input this row describes.
     pub id: Input,
+    /// The input's own random draw: the ChaCha word pair of its uniform in an mc or lhs design
+    /// and its Latin hypercube permutation key. Fixed for good, whatever the row's place in
+    /// the table, so that a new input moves no point of an existing study; the draws of the
+    /// table are 0, 1, 2, ... in some order.
+    pub draw: u8,
     /// The runs.parquet column (the canonical unit is in the name).
     pub column: &'static str,
     /// The study-file table of its key.
@@ -180,6 +185,7 @@ const fn row(
 ) -> InputSpec {
     InputSpec {
         id: Input::Velocity,
+        draw: u8::MAX,
         column,
         table,
         key,
@@ -195,6 +201,10 @@ const fn row(
 }
 
 impl InputSpec {
+    const fn draw(mut self, draw: u8) -> InputSpec {
+        self.draw = draw;
+        self
+    }
     const fn always(mut self, nullable: bool) -> InputSpec {
         self.column_kind = ColumnKind::Always { nullable };
         self
@@ -262,27 +272,27 @@ macro_rules! inputs {
 
 inputs! {
     /// Vertical contact velocity V0 at first touch (positive downwards).
-    Velocity => row("velocity_m_s", Parameters, "velocity", Speed, Positive).always(false)
+    Velocity => row("velocity_m_s", Parameters, "velocity", Speed, Positive).draw(0).always(false)
         .default(InputDefault::Required("the vertical contact velocity, e.g. velocity = \"20 ft/s\""))
         .field(|c| Some(c.velocity_m_s), |c, v| c.velocity_m_s = v),
     /// Pitch of the body axis from vertical.
-    Pitch => row("pitch_deg", Parameters, "pitch", Angle, Open(-90.0, 90.0)).always(false)
+    Pitch => row("pitch_deg", Parameters, "pitch", Angle, Open(-90.0, 90.0)).draw(1).always(false)
         .value(0.0).field(|c| Some(c.pitch_deg), |c, v| c.pitch_deg = v),
     /// Body mass M (a weight in lb is converted with g0).
-    Weight => row("mass_kg", Parameters, "weight", MassOrWeight, Positive).always(true)
+    Weight => row("mass_kg", Parameters, "weight", MassOrWeight, Positive).draw(2).always(true)
         .field(|c| c.mass_kg, |c, v| c.mass_kg = Some(v)),
     /// Shell thickness h.
-    Gauge => row("gauge_m", Parameters, "gauge", Length, Positive).always(true)
+    Gauge => row("gauge_m", Parameters, "gauge", Length, Positive).draw(3).always(true)
         .field(|c| c.gauge_m, |c, v| c.gauge_m = Some(v)),
     /// Damping ratio zeta of the shell (eq. 2.46).
-    Damping => row("damping_ratio", Parameters, "damping", Dimensionless, NonNegative).always(false)
+    Damping => row("damping_ratio", Parameters, "damping", Dimensionless, NonNegative).draw(4).always(false)
         .value(0.0).field(|c| Some(c.damping_ratio), |c, v| c.damping_ratio = v),
     /// Virtual-mass constant k: m* = k rho r^3 (3-D) or k rho c^2 per unit length (2-D).
-    VmConstant => row("vm_constant", Parameters, "vm_constant", Dimensionless, Positive).always(false)
+    VmConstant => row("vm_constant", Parameters, "vm_constant", Dimensionless, Positive).draw(5).always(false)
         .default(InputDefault::Value { value: std::f64::consts::FRAC_PI_2, named: Some("pi/2") })
         .field(|c| Some(c.vm_constant), |c, v| c.vm_constant = v),
     /// Body radius (sphere, capsule, cylinder).
-    Radius => row("radius_m", BodyTable, "radius", Length, Positive)
+    Radius => row("radius_m", BodyTable, "radius", Length, Positive).draw(6)
         .shapes(&["sphere", "capsule", "cylinder"]).default(InputDefault::Required(""))
         .field(
             |c| match c.body {
@@ -295,7 +305,7 @@ inputs! {
             },
         ),
     /// Capsule or cone base radius.
-    BaseRadius => row("base_radius_m", BodyTable, "base_radius", Length, Positive)
+    BaseRadius => row("base_radius_m", BodyTable, "base_radius", Length, Positive).draw(7)
         .shapes(&["capsule", "cone"])
         .default(InputDefault::UnsetFor(&["cone"], "body.base_radius = none (unbounded cone flank)"))
         .field(
@@ -311,7 +321,7 @@ inputs! {
             },
         ),
     /// Cone or wedge deadrise (angle of the flank above the water plane at zero pitch).
-    Deadrise => row("deadrise_deg", BodyTable, "deadrise", Angle, Open(0.0, 90.0))
+    Deadrise => row("deadrise_deg", BodyTable, "deadrise", Angle, Open(0.0, 90.0)).draw(8)
         .shapes(&["cone", "wedge"]).default(InputDefault::Required(""))
         .field(
             |c| match c.body {
@@ -324,7 +334,7 @@ inputs! {
             },
         ),
     /// Cone nose radius (0 for a sharp cone).
-    NoseRadius => row("nose_radius_m", BodyTable, "nose_radius", Length, NonNegative)
+    NoseRadius => row("nose_radius_m", BodyTable, "nose_radius", Length, NonNegative).draw(9)
         .shapes(&["cone"]).value(0.0)
         .field(
             |c| match c.body {
@@ -337,7 +347,7 @@ inputs! {
             },
         ),
     /// Length of a 2-D body: its per-unit-length forces times this.
-    Length => row("length_m", BodyTable, "length", Quantity::Length, Positive)
+    Length => row("length_m", BodyTable, "length", Quantity::Length, Positive).draw(10)
         .shapes(&["wedge", "cylinder"]).default(InputDefault::Required(""))
         .field(
             |c| match c.body {
@@ -350,34 +360,34 @@ inputs! {
             },
         ),
     /// Shell Young's modulus E.
-    YoungsModulus => row("youngs_modulus_pa", Shell, "youngs_modulus", Pressure, Positive)
+    YoungsModulus => row("youngs_modulus_pa", Shell, "youngs_modulus", Pressure, Positive).draw(11)
         .default(InputDefault::Required("[shell] needs the Young's modulus, e.g. youngs_modulus = \"10.5e6 psi\""))
         .field(|c| c.shell.map(|s| s.youngs_modulus_pa), |c, v| shell_mut(c).youngs_modulus_pa = v),
     /// Shell Poisson ratio nu.
-    Poisson => row("poisson", Shell, "poisson", Dimensionless, ClosedOpen(0.0, 0.5)).value(0.3)
+    Poisson => row("poisson", Shell, "poisson", Dimensionless, ClosedOpen(0.0, 0.5)).draw(12).value(0.3)
         .field(|c| c.shell.map(|s| s.poisson), |c, v| shell_mut(c).poisson = v),
     /// Water density rho.
-    WaterDensity => row("water_density_kg_m3", Water, "density", Density, Positive).value(1000.0)
+    WaterDensity => row("water_density_kg_m3", Water, "density", Density, Positive).draw(13).value(1000.0)
         .field(|c| Some(c.water.density_kg_m3), |c, v| c.water.density_kg_m3 = v),
     /// Speed of sound in the water c, for the acoustic shock pressure rho c V0.
-    SoundSpeed => row("sound_speed_m_s", Water, "sound_speed", Speed, Positive).value(1480.0)
+    SoundSpeed => row("sound_speed_m_s", Water, "sound_speed", Speed, Positive).draw(14).value(1480.0)
         .field(|c| Some(c.water.sound_speed_m_s), |c, v| c.water.sound_speed_m_s = v),
     /// Analytic input x1 of the test functions (`ishigami`, `sobol-g`).
-    X1 => row("x1", Parameters, "x1", Dimensionless, Finite).field(|c| c.x[0], |c, v| c.x[0] = Some(v)),
+    X1 => row("x1", Parameters, "x1", Dimensionless, Finite).draw(15).field(|c| c.x[0], |c, v| c.x[0] = Some(v)),
     /// Analytic input x2.
-    X2 => row("x2", Parameters, "x2", Dimensionless, Finite).field(|c| c.x[1], |c, v| c.x[1] = Some(v)),
+    X2 => row("x2", Parameters, "x2", Dimensionless, Finite).draw(16).field(|c| c.x[1], |c, v| c.x[1] = Some(v)),
     /// Analytic input x3.
-    X3 => row("x3", Parameters, "x3", Dimensionless, Finite).field(|c| c.x[2], |c, v| c.x[2] = Some(v)),
+    X3 => row("x3", Parameters, "x3", Dimensionless, Finite).draw(17).field(|c| c.x[2], |c, v| c.x[2] = Some(v)),
     /// Analytic input x4.
-    X4 => row("x4", Parameters, "x4", Dimensionless, Finite).field(|c| c.x[3], |c, v| c.x[3] = Some(v)),
+    X4 => row("x4", Parameters, "x4", Dimensionless, Finite).draw(18).field(|c| c.x[3], |c, v| c.x[3] = Some(v)),
     /// Analytic input x5.
-    X5 => row("x5", Parameters, "x5", Dimensionless, Finite).field(|c| c.x[4], |c, v| c.x[4] = Some(v)),
+    X5 => row("x5", Parameters, "x5", Dimensionless, Finite).draw(19).field(|c| c.x[4], |c, v| c.x[4] = Some(v)),
     /// Analytic input x6.
-    X6 => row("x6", Parameters, "x6", Dimensionless, Finite).field(|c| c.x[5], |c, v| c.x[5] = Some(v)),
+    X6 => row("x6", Parameters, "x6", Dimensionless, Finite).draw(20).field(|c| c.x[5], |c, v| c.x[5] = Some(v)),
     /// Analytic input x7.
-    X7 => row("x7", Parameters, "x7", Dimensionless, Finite).field(|c| c.x[6], |c, v| c.x[6] = Some(v)),
+    X7 => row("x7", Parameters, "x7", Dimensionless, Finite).draw(21).field(|c| c.x[6], |c, v| c.x[6] = Some(v)),
     /// Analytic input x8.
-    X8 => row("x8", Parameters, "x8", Dimensionless, Finite).field(|c| c.x[7], |c, v| c.x[7] = Some(v)),
+    X8 => row("x8", Parameters, "x8", Dimensionless, Finite).draw(22).field(|c| c.x[7], |c, v| c.x[7] = Some(v)),
 }
 
 impl std::fmt::Display for Input {
@@ -514,6 +524,9 @@ mod tests {
                 spec.column
             );
         }
+        let mut draws: Vec<u8> = INPUTS.iter().map(|s| s.draw).collect();
+        draws.sort_unstable();
+        assert_eq!(draws, (0..N_INPUTS as u8).collect::<Vec<_>>(), "draws are 0..N, each once");
         assert_eq!(Input::x(0), Input::X1);
         assert_eq!(Input::x(7).column(), "x8");
     }

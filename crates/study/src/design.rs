@@ -52,6 +52,12 @@ const OPTIMISE_STREAMS: u64 = 0xFFFF_0000_0000_0000;
 // A saltelli design over every slot reads two Sobol dimensions per slot.
 const _: () = assert!(crate::sobol::DIMS >= 2 * N_INPUTS);
 
+/// The word of an input's uniform in a point's draws, and of its permutation key: the input
+/// table's `draw`, which never changes, so a new input moves no existing design.
+fn draw(input: Input) -> usize {
+    input.spec().draw as usize
+}
+
 /// Mixing rounds of the permutation. One round already passes the correlation test below;
 /// four cost a few nanoseconds and leave margin against structure a pairwise correlation
 /// cannot see.
@@ -160,7 +166,7 @@ impl Design {
                     batched: batch.is_some(),
                     keys: {
                         let keys = stream.permutation_keys();
-                        dims.iter().map(|(slot, _)| keys[slot.index()]).collect()
+                        dims.iter().map(|(slot, _)| keys[draw(*slot)]).collect()
                     },
                     table: optimise.then(Default::default),
                 }),
@@ -385,7 +391,7 @@ impl Random {
             Method::Mc => {
                 let w = self.stream.uniforms(index);
                 for (x, (slot, _)) in u.iter_mut().zip(&self.dims) {
-                    *x = w[slot.index()];
+                    *x = w[draw(*slot)];
                 }
             }
             Method::Lhs(lhs) => {
@@ -400,7 +406,7 @@ impl Random {
                         Some(row) => u64::from(row[pos]),
                         None => lhs.permutation(batch, pos).apply(j),
                     };
-                    let value = (stratum as f64 + jitter[slot.index()]) / lhs.size as f64;
+                    let value = (stratum as f64 + jitter[draw(*slot)]) / lhs.size as f64;
                     *x = value.min(BELOW_ONE);
                 }
             }
@@ -470,8 +476,8 @@ impl Stream {
         Stream { key }
     }
 
-    /// Point `index`'s uniform for every slot, each in (0, 1). One ChaCha8 refill (four
-    /// blocks, 64 words) covers the 46 words of all 23 slots.
+    /// Point `index`'s uniform of every input, by its draw, each in (0, 1). One ChaCha8
+    /// refill (four blocks, 64 words) covers the two words of each of up to 32 inputs.
     fn uniforms(&self, index: u64) -> [f64; N_INPUTS] {
         let mut rng = ChaCha8Rng::from_seed(self.key);
         rng.set_stream(index);
