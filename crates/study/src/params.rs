@@ -1,7 +1,6 @@
-//! One study quantity at a time: the parameter spec of an input (the core's input table says
-//! which inputs there are, their units and allowed ranges) parsed from a TOML value: a fixed
-//! value, a list of levels, a min/max range (with `steps`: equally spaced levels), or a
-//! distribution.
+//! One study quantity at a time: an input's parameter spec (the core's input table says which
+//! inputs there are, their units and allowed ranges) parsed from a TOML value: a fixed value,
+//! a list of levels, a min/max range (with `steps`: equally spaced levels), or a distribution.
 
 use splash_core::Input;
 use splash_core::units::{Quantity, parse_quantity};
@@ -279,152 +278,16 @@ fn parse_value(field: &Field, quant: &Quant) -> Result<Val, StudyError> {
     }
 }
 
+/// Parse a table spec. Its kind is told by its keys, tried in this order (`dist`, then
+/// `levels`, then any of `min`/`max`/`steps`), so a table that mixes kinds is read as the
+/// first of them, and the others' keys are refused as unknown to it.
 fn parse_varied(table: &Table, quant: &Quant) -> Result<Varied, StudyError> {
-    let required = |key: &str, needs: &str| -> Result<Field, StudyError> {
-        table.get(key).ok_or_else(|| table.missing(key, needs))
-    };
-    let sd_quant = Quant::new("sd", quant.quantity, Bounds::Positive);
-    let min_max = |needs: &str| -> Result<(Val, Val), StudyError> {
-        let min = parse_checked(&required("min", needs)?, quant)?;
-        let max = parse_checked(&required("max", needs)?, quant)?;
-        if min.si > max.si {
-            return Err(StudyError::at(
-                &table.path,
-                format!("min {} is greater than max {}", min.shown, max.shown),
-            ));
-        }
-        Ok((min, max))
-    };
-
     if let Some(dist) = table.get("dist") {
-        let name = dist.str()?;
-        let keys: &[&str] = match name {
-            "uniform" => &["dist", "min", "max"],
-            "normal" | "lognormal" => &["dist", "mean", "sd"],
-            "truncnormal" => &["dist", "mean", "sd", "min", "max"],
-            "triangular" => &["dist", "min", "mode", "max"],
-            _ => {
-                return Err(dist.err(format!(
-                    "unknown distribution \"{name}\" (allowed: {})",
-                    DIST_NAMES.join(", ")
-                )));
-            }
-        };
-        table.only(keys, &format!(" for dist = \"{name}\""))?;
-        let needs = format!("a {name} distribution needs {}", keys[1..].join(", "));
-        let dist = match name {
-            "uniform" => {
-                let (min, max) = min_max(&needs)?;
-                Dist::Uniform {
-                    min: min.si,
-                    max: max.si,
-                }
-            }
-            "normal" | "lognormal" => {
-                let mean_field = required("mean", &needs)?;
-                let mean = parse_checked(&mean_field, quant)?;
-                let sd = parse_checked(&required("sd", &needs)?, &sd_quant)?;
-                if name == "normal" {
-                    Dist::Normal {
-                        mean: mean.si,
-                        sd: sd.si,
-                    }
-                } else if mean.si > 0.0 {
-                    Dist::lognormal(mean.si, sd.si)
-                } else {
-                    return Err(mean_field.err(format!(
-                        "{} is out of range: a lognormal mean must be > 0",
-                        mean.shown
-                    )));
-                }
-            }
-            "truncnormal" => {
-                // The mean of the untruncated normal may lie outside the allowed range (only
-                // the window is drawn from), so it is checked for finiteness and unit only.
-                let mean = parse_value(&required("mean", &needs)?, quant)?;
-                let sd = parse_checked(&required("sd", &needs)?, &sd_quant)?;
-                let (min, max) = min_max(&needs)?;
-                if min.si == max.si {
-                    return Err(StudyError::at(
-                        &table.path,
-                        format!("min equals max ({}): the window is empty", min.shown),
-                    ));
-                }
-                let t = TruncNormal::new(mean.si, sd.si, min.si, max.si).ok_or_else(|| {
-                    StudyError::at(
-                        &table.path,
-                        format!(
-                            "the window [{}, {}] lies so far in the tail of the normal (mean {}, sd {}) that it holds no probability",
-                            min.shown, max.shown, mean.shown, sd.shown
-                        ),
-                    )
-                })?;
-                Dist::TruncNormal(t)
-            }
-            _ => {
-                let mode_field = required("mode", &needs)?;
-                let mode = parse_value(&mode_field, quant)?;
-                let (min, max) = min_max(&needs)?;
-                if min.si == max.si {
-                    return Err(StudyError::at(
-                        &table.path,
-                        format!("min equals max ({}): a triangle needs min < max", min.shown),
-                    ));
-                }
-                if !(min.si <= mode.si && mode.si <= max.si) {
-                    return Err(mode_field.err(format!(
-                        "mode {} is not between min {} and max {}",
-                        mode.shown, min.shown, max.shown
-                    )));
-                }
-                Dist::Triangular {
-                    min: min.si,
-                    mode: mode.si,
-                    max: max.si,
-                }
-            }
-        };
-        Ok(Varied::Dist(dist))
+        parse_dist(table, &dist, quant).map(Varied::Dist)
     } else if let Some(levels) = table.get("levels") {
-        table.only(&["levels"], " with levels")?;
-        let items = levels.array()?;
-        if items.is_empty() {
-            return Err(levels.err("is empty; give at least one value"));
-        }
-        let values = items
-            .iter()
-            .map(|item| parse_fixed(item, quant))
-            .collect::<Result<_, _>>()?;
-        Ok(Varied::Levels(Levels::List(values)))
+        parse_levels(table, &levels, quant)
     } else if table.has("min") || table.has("max") || table.has("steps") {
-        table.only(&["min", "max", "steps"], " for a min/max range")?;
-        let (min, max) = min_max("a range needs min and max (and, in a grid, steps)")?;
-        let Some(steps_field) = table.get("steps") else {
-            return Ok(Varied::Range {
-                min: min.si,
-                max: max.si,
-            });
-        };
-        let steps = steps_field.count()?;
-        if !(2..=i128::from(MAX_POINTS)).contains(&steps) {
-            return Err(steps_field.err(format!(
-                "{steps} is out of range: steps must be an integer >= 2 and <= {MAX_POINTS}"
-            )));
-        }
-        if min.si == max.si {
-            return Err(StudyError::at(
-                &table.path,
-                format!(
-                    "min equals max ({}): the {steps} steps would all be equal; write a fixed value",
-                    min.shown
-                ),
-            ));
-        }
-        Ok(Varied::Levels(Levels::Steps {
-            min: min.si,
-            max: max.si,
-            steps: steps as u64,
-        }))
+        parse_range(table, quant)
     } else {
         Err(StudyError::at(
             &table.path,
@@ -434,6 +297,185 @@ fn parse_varied(table: &Table, quant: &Quant) -> Result<Varied, StudyError> {
             ),
         ))
     }
+}
+
+/// The key `key` of a spec, or the error saying it is missing and what `needs` it.
+fn required<'a>(table: &Table<'a>, key: &str, needs: &str) -> Result<Field<'a>, StudyError> {
+    table.get(key).ok_or_else(|| table.missing(key, needs))
+}
+
+/// A spread (`sd`) is in the quantity's unit but only needs to be > 0, whatever the
+/// quantity's own bounds (an sd of a pitch that may be negative is still positive).
+fn sd_quant(quant: &Quant) -> Quant {
+    Quant::new("sd", quant.quantity, Bounds::Positive)
+}
+
+/// `min` then `max`, each within the quantity's bounds, and min <= max (equal is left to the
+/// caller, whose message says why it cannot be).
+fn min_max(table: &Table, quant: &Quant, needs: &str) -> Result<(Val, Val), StudyError> {
+    let min = parse_checked(&required(table, "min", needs)?, quant)?;
+    let max = parse_checked(&required(table, "max", needs)?, quant)?;
+    if min.si > max.si {
+        return Err(StudyError::at(
+            &table.path,
+            format!("min {} is greater than max {}", min.shown, max.shown),
+        ));
+    }
+    Ok((min, max))
+}
+
+/// `{ dist = "..." }`: the name first, then that no key of another distribution is there,
+/// then the distribution's own keys.
+fn parse_dist(table: &Table, dist: &Field, quant: &Quant) -> Result<Dist, StudyError> {
+    let name = dist.str()?;
+    let keys: &[&str] = match name {
+        "uniform" => &["dist", "min", "max"],
+        "normal" | "lognormal" => &["dist", "mean", "sd"],
+        "truncnormal" => &["dist", "mean", "sd", "min", "max"],
+        "triangular" => &["dist", "min", "mode", "max"],
+        _ => {
+            return Err(dist.err(format!(
+                "unknown distribution \"{name}\" (allowed: {})",
+                DIST_NAMES.join(", ")
+            )));
+        }
+    };
+    table.only(keys, &format!(" for dist = \"{name}\""))?;
+    let needs = format!("a {name} distribution needs {}", keys[1..].join(", "));
+    match name {
+        "uniform" => {
+            let (min, max) = min_max(table, quant, &needs)?;
+            Ok(Dist::Uniform {
+                min: min.si,
+                max: max.si,
+            })
+        }
+        "normal" | "lognormal" => parse_normal(table, quant, name, &needs),
+        "truncnormal" => parse_truncnormal(table, quant, &needs),
+        _ => parse_triangular(table, quant, &needs),
+    }
+}
+
+/// `normal` or `lognormal` (`name`): mean, then sd. A lognormal's mean must also be > 0,
+/// whatever the quantity allows, since its logarithm is taken.
+fn parse_normal(table: &Table, quant: &Quant, name: &str, needs: &str) -> Result<Dist, StudyError> {
+    let mean_field = required(table, "mean", needs)?;
+    let mean = parse_checked(&mean_field, quant)?;
+    let sd = parse_checked(&required(table, "sd", needs)?, &sd_quant(quant))?;
+    if name == "normal" {
+        Ok(Dist::Normal {
+            mean: mean.si,
+            sd: sd.si,
+        })
+    } else if mean.si > 0.0 {
+        Ok(Dist::lognormal(mean.si, sd.si))
+    } else {
+        Err(mean_field.err(format!(
+            "{} is out of range: a lognormal mean must be > 0",
+            mean.shown
+        )))
+    }
+}
+
+/// `truncnormal`: mean, sd, then the window min/max, which must hold some probability.
+fn parse_truncnormal(table: &Table, quant: &Quant, needs: &str) -> Result<Dist, StudyError> {
+    // The mean of the untruncated normal may lie outside the allowed range (only the window
+    // is drawn from), so it is checked for finiteness and unit only.
+    let mean = parse_value(&required(table, "mean", needs)?, quant)?;
+    let sd = parse_checked(&required(table, "sd", needs)?, &sd_quant(quant))?;
+    let (min, max) = min_max(table, quant, needs)?;
+    if min.si == max.si {
+        return Err(StudyError::at(
+            &table.path,
+            format!("min equals max ({}): the window is empty", min.shown),
+        ));
+    }
+    let t = TruncNormal::new(mean.si, sd.si, min.si, max.si).ok_or_else(|| {
+        StudyError::at(
+            &table.path,
+            format!(
+                "the window [{}, {}] lies so far in the tail of the normal (mean {}, sd {}) that it holds no probability",
+                min.shown, max.shown, mean.shown, sd.shown
+            ),
+        )
+    })?;
+    Ok(Dist::TruncNormal(t))
+}
+
+/// `triangular`: the mode first, then min < max with the mode between them (which keeps the
+/// mode within the quantity's bounds, as min and max are).
+fn parse_triangular(table: &Table, quant: &Quant, needs: &str) -> Result<Dist, StudyError> {
+    let mode_field = required(table, "mode", needs)?;
+    let mode = parse_value(&mode_field, quant)?;
+    let (min, max) = min_max(table, quant, needs)?;
+    if min.si == max.si {
+        return Err(StudyError::at(
+            &table.path,
+            format!("min equals max ({}): a triangle needs min < max", min.shown),
+        ));
+    }
+    if !(min.si <= mode.si && mode.si <= max.si) {
+        return Err(mode_field.err(format!(
+            "mode {} is not between min {} and max {}",
+            mode.shown, min.shown, max.shown
+        )));
+    }
+    Ok(Dist::Triangular {
+        min: min.si,
+        mode: mode.si,
+        max: max.si,
+    })
+}
+
+/// `{ levels = [...] }`: at least one value, each within the quantity's bounds.
+fn parse_levels(table: &Table, levels: &Field, quant: &Quant) -> Result<Varied, StudyError> {
+    table.only(&["levels"], " with levels")?;
+    let items = levels.array()?;
+    if items.is_empty() {
+        return Err(levels.err("is empty; give at least one value"));
+    }
+    let values = items
+        .iter()
+        .map(|item| parse_fixed(item, quant))
+        .collect::<Result<_, _>>()?;
+    Ok(Varied::Levels(Levels::List(values)))
+}
+
+/// `{ min, max, steps }`: `steps` equally spaced levels; without `steps`, a continuous range
+/// (uniform in a random design; a grid refuses it later, knowing the design).
+fn parse_range(table: &Table, quant: &Quant) -> Result<Varied, StudyError> {
+    table.only(&["min", "max", "steps"], " for a min/max range")?;
+    let (min, max) = min_max(
+        table,
+        quant,
+        "a range needs min and max (and, in a grid, steps)",
+    )?;
+    let Some(steps_field) = table.get("steps") else {
+        return Ok(Varied::Range {
+            min: min.si,
+            max: max.si,
+        });
+    };
+    let steps = steps_field.count()?;
+    if !(2..=i128::from(MAX_POINTS)).contains(&steps) {
+        return Err(steps_field.err(format!(
+            "{steps} is out of range: steps must be an integer >= 2 and <= {MAX_POINTS}"
+        )));
+    }
+    if min.si == max.si {
+        return Err(StudyError::at(
+            &table.path,
+            format!(
+                "min equals max ({}): the {steps} steps would all be equal; write a fixed value",
+                min.shown
+            ),
+        ));
+    }
+    Ok(Varied::Levels(Levels::Steps {
+        min: min.si,
+        max: max.si,
+        steps: steps as u64,
+    }))
 }
 
 #[cfg(test)]

@@ -92,27 +92,11 @@ pub fn to_toml(s: &Surrogate, source: &str) -> String {
     )
 }
 
-/// Read a surrogate file's text.
+/// Read a surrogate file's text. Keys are checked in a fixed order (format, each input, each
+/// correction, then base, target and shape), so a file with several mistakes always names
+/// the same one.
 pub fn from_toml(text: &str) -> Result<Surrogate, SurrogateFileError> {
     let root: toml::Table = toml::from_str(text).map_err(|e| err("top level", e.to_string()))?;
-    let string = |t: &toml::Table, key: &str, path: &str| -> Result<String, SurrogateFileError> {
-        t.get(key)
-            .and_then(Value::as_str)
-            .map(str::to_owned)
-            .ok_or_else(|| err(format!("{path}{key}"), "missing, or not a string"))
-    };
-    let float = |t: &toml::Table, key: &str, path: &str| -> Result<f64, SurrogateFileError> {
-        let v = match t.get(key) {
-            Some(Value::Float(v)) => *v,
-            Some(Value::Integer(i)) => *i as f64,
-            _ => return Err(err(format!("{path}{key}"), "missing, or not a number")),
-        };
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(err(format!("{path}{key}"), "not finite"))
-        }
-    };
     let format = string(&root, "format", "")?;
     if format != FORMAT {
         return Err(err(
@@ -120,93 +104,136 @@ pub fn from_toml(text: &str) -> Result<Surrogate, SurrogateFileError> {
             format!("\"{format}\": this Splash reads \"{FORMAT}\""),
         ));
     }
-    let tables = |key: &str| -> Result<Vec<&toml::Table>, SurrogateFileError> {
-        match root.get(key) {
-            Some(Value::Array(items)) => items
-                .iter()
-                .enumerate()
-                .map(|(i, v)| {
-                    v.as_table()
-                        .ok_or_else(|| err(format!("{key}[{i}]"), "not a table"))
-                })
-                .collect(),
-            _ => Err(err(key, "missing, or not an array of tables")),
-        }
-    };
-    let mut inputs = Vec::new();
-    for (i, t) in tables("input")?.into_iter().enumerate() {
-        let path = format!("input[{i}].");
-        let (lo, hi) = (float(t, "lo", &path)?, float(t, "hi", &path)?);
-        if lo > hi {
-            return Err(err(format!("{path}lo"), format!("{lo} is above hi = {hi}")));
-        }
-        inputs.push(SurrogateInput {
-            column: string(t, "column", &path)?,
-            lo,
-            hi,
-        });
-    }
+    let inputs = tables(&root, "input")?
+        .into_iter()
+        .enumerate()
+        .map(|(i, t)| parse_input(t, &format!("input[{i}].")))
+        .collect::<Result<Vec<_>, _>>()?;
     let d = inputs.len();
-    let mut corrections = Vec::new();
-    for (i, t) in tables("correction")?.into_iter().enumerate() {
-        let path = format!("correction[{i}].");
-        let name = string(t, "output", &path)?;
-        let Some(output) = CORRECTED.into_iter().find(|o| o.column() == name) else {
-            let allowed: Vec<&str> = CORRECTED.iter().map(|o| o.column()).collect();
-            return Err(err(
-                format!("{path}output"),
-                format!("\"{name}\": one of {}", allowed.join(", ")),
-            ));
-        };
-        let degree = match t.get("degree") {
-            Some(Value::Integer(k @ 0..=2)) => *k as u8,
-            _ => return Err(err(format!("{path}degree"), "missing, or not 0, 1 or 2")),
-        };
-        let coef: Vec<f64> = match t.get("coef") {
-            Some(Value::Array(items)) => items
-                .iter()
-                .enumerate()
-                .map(|(k, v)| match v {
-                    Value::Float(x) if x.is_finite() => Ok(*x),
-                    Value::Integer(n) => Ok(*n as f64),
-                    _ => Err(err(format!("{path}coef[{k}]"), "not a finite number")),
-                })
-                .collect::<Result<_, _>>()?,
-            _ => return Err(err(format!("{path}coef"), "missing, or not an array")),
-        };
-        let want = match degree {
-            0 => 1,
-            1 => 1 + d,
-            _ => 1 + d + d * (d + 1) / 2,
-        };
-        if coef.len() != want {
-            return Err(err(
-                format!("{path}coef"),
-                format!(
-                    "{} coefficients; degree {degree} in {d} inputs has {want}",
-                    coef.len()
-                ),
-            ));
-        }
-        let n = match t.get("n") {
-            Some(Value::Integer(n)) if *n >= 0 => *n as usize,
-            _ => return Err(err(format!("{path}n"), "missing, or not a count")),
-        };
-        corrections.push(Correction {
-            output,
-            degree,
-            coef,
-            loo_rms: float(t, "loo_rms", &path)?,
-            train_rms: float(t, "train_rms", &path)?,
-            n,
-        });
-    }
+    let corrections = tables(&root, "correction")?
+        .into_iter()
+        .enumerate()
+        .map(|(i, t)| parse_correction(t, &format!("correction[{i}]."), d))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(Surrogate {
         base: string(&root, "base", "")?,
         target: string(&root, "target", "")?,
         shape: string(&root, "shape", "")?,
         inputs,
         corrections,
+    })
+}
+
+/// The string at `key` of `t`; `path` is `t`'s key path in messages ("" or "input[0].").
+fn string(t: &toml::Table, key: &str, path: &str) -> Result<String, SurrogateFileError> {
+    t.get(key)
+        .and_then(Value::as_str)
+        .map(str::to_owned)
+        .ok_or_else(|| err(format!("{path}{key}"), "missing, or not a string"))
+}
+
+/// The finite number at `key` of `t` (an integer is taken as one).
+fn float(t: &toml::Table, key: &str, path: &str) -> Result<f64, SurrogateFileError> {
+    let v = match t.get(key) {
+        Some(Value::Float(v)) => *v,
+        Some(Value::Integer(i)) => *i as f64,
+        _ => return Err(err(format!("{path}{key}"), "missing, or not a number")),
+    };
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(err(format!("{path}{key}"), "not finite"))
+    }
+}
+
+/// The array of tables at the top-level `key` (`[[input]]`, `[[correction]]`).
+fn tables<'a>(
+    root: &'a toml::Table,
+    key: &str,
+) -> Result<Vec<&'a toml::Table>, SurrogateFileError> {
+    match root.get(key) {
+        Some(Value::Array(items)) => items
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                v.as_table()
+                    .ok_or_else(|| err(format!("{key}[{i}]"), "not a table"))
+            })
+            .collect(),
+        _ => Err(err(key, "missing, or not an array of tables")),
+    }
+}
+
+/// One `[[input]]`: its training range (lo <= hi), then its column.
+fn parse_input(t: &toml::Table, path: &str) -> Result<SurrogateInput, SurrogateFileError> {
+    let (lo, hi) = (float(t, "lo", path)?, float(t, "hi", path)?);
+    if lo > hi {
+        return Err(err(format!("{path}lo"), format!("{lo} is above hi = {hi}")));
+    }
+    Ok(SurrogateInput {
+        column: string(t, "column", path)?,
+        lo,
+        hi,
+    })
+}
+
+/// One `[[correction]]` over `d` inputs: the output it corrects, its degree, as many
+/// coefficients as that degree has in `d` inputs, then its fit's figures.
+fn parse_correction(
+    t: &toml::Table,
+    path: &str,
+    d: usize,
+) -> Result<Correction, SurrogateFileError> {
+    let name = string(t, "output", path)?;
+    let Some(output) = CORRECTED.into_iter().find(|o| o.column() == name) else {
+        let allowed: Vec<&str> = CORRECTED.iter().map(|o| o.column()).collect();
+        return Err(err(
+            format!("{path}output"),
+            format!("\"{name}\": one of {}", allowed.join(", ")),
+        ));
+    };
+    let degree = match t.get("degree") {
+        Some(Value::Integer(k @ 0..=2)) => *k as u8,
+        _ => return Err(err(format!("{path}degree"), "missing, or not 0, 1 or 2")),
+    };
+    let coef: Vec<f64> = match t.get("coef") {
+        Some(Value::Array(items)) => items
+            .iter()
+            .enumerate()
+            .map(|(k, v)| match v {
+                Value::Float(x) if x.is_finite() => Ok(*x),
+                Value::Integer(n) => Ok(*n as f64),
+                _ => Err(err(format!("{path}coef[{k}]"), "not a finite number")),
+            })
+            .collect::<Result<_, _>>()?,
+        _ => return Err(err(format!("{path}coef"), "missing, or not an array")),
+    };
+    // A full polynomial: the constant, d linear terms, d(d+1)/2 quadratic ones.
+    let want = match degree {
+        0 => 1,
+        1 => 1 + d,
+        _ => 1 + d + d * (d + 1) / 2,
+    };
+    if coef.len() != want {
+        return Err(err(
+            format!("{path}coef"),
+            format!(
+                "{} coefficients; degree {degree} in {d} inputs has {want}",
+                coef.len()
+            ),
+        ));
+    }
+    let n = match t.get("n") {
+        Some(Value::Integer(n)) if *n >= 0 => *n as usize,
+        _ => return Err(err(format!("{path}n"), "missing, or not a count")),
+    };
+    Ok(Correction {
+        output,
+        degree,
+        coef,
+        loo_rms: float(t, "loo_rms", path)?,
+        train_rms: float(t, "train_rms", path)?,
+        n,
     })
 }
 

@@ -39,6 +39,8 @@ pub(super) enum Plan<'a> {
     },
 }
 
+/// Read `[design]`. Its keys are checked in a fixed order: unknown keys, the kind, the keys
+/// this kind does not use, then the kind's own (samples, batch, optimise; or the list file).
 pub(super) fn parse_plan<'a>(
     table: &Table<'a>,
     base_dir: &Path,
@@ -46,6 +48,17 @@ pub(super) fn parse_plan<'a>(
     samples_override: Option<u64>,
 ) -> Result<Plan<'a>, StudyError> {
     table.only(&DESIGN_KEYS, "")?;
+    let kind = parse_kind(table)?;
+    refuse_unused_keys(table, kind)?;
+    match kind {
+        "lhs" | "mc" | "sobol" | "saltelli" => random_plan(table, kind, samples_override),
+        "grid" => Ok(Plan::Grid),
+        _ => list_plan(table, base_dir, body),
+    }
+}
+
+/// `kind`, one of [`DESIGN_KINDS`].
+fn parse_kind<'a>(table: &Table<'a>) -> Result<&'a str, StudyError> {
     let kinds = DESIGN_KINDS.join(", ");
     let kind_field = table
         .get("kind")
@@ -54,8 +67,12 @@ pub(super) fn parse_plan<'a>(
     if !DESIGN_KINDS.contains(&kind) {
         return Err(kind_field.err(format!("unknown design \"{kind}\" (allowed: {kinds})")));
     }
-    let random = matches!(kind, "lhs" | "mc" | "sobol" | "saltelli");
-    // Keys that this kind does not use, each with why.
+    Ok(kind)
+}
+
+/// Refuse the first key, in [`DESIGN_KEYS`] order, that a `kind` design does not use, saying
+/// why: a key silently ignored would be a study that does not do what its file says.
+fn refuse_unused_keys(table: &Table, kind: &str) -> Result<(), StudyError> {
     for key in ["samples", "file", "optimise", "batch", "correlation"] {
         let Some(field) = table.get(key) else {
             continue;
@@ -77,99 +94,126 @@ pub(super) fn parse_plan<'a>(
         };
         return Err(field.err(format!("is not used by a {kind} design ({why}); remove it")));
     }
-    if random {
-        let field = table.get("samples").ok_or_else(|| {
-            table.missing(
-                "samples",
-                &format!("a {kind} design needs the number of points, e.g. samples = 1000"),
-            )
-        })?;
-        let n = match samples_override {
-            Some(n) => i128::from(n),
-            None => field.count()?,
-        };
-        if n < 1 {
-            return Err(field.err(format!(
-                "{n} is out of range: samples must be a positive integer"
-            )));
-        }
-        if n > i128::from(MAX_POINTS) {
-            return Err(field.err(format!(
-                "{n} is more than the {MAX_POINTS} points a study may have"
-            )));
-        }
-        if matches!(kind, "sobol" | "saltelli") && n > i128::from(sobol::INDEX_LIMIT) {
-            return Err(field.err(format!(
-                "{n} is more than the {} samples of a {kind} design (its Sobol points have 32-bit indices)",
-                sobol::INDEX_LIMIT
-            )));
-        }
-        let samples = n as u64;
-        let batch = match table.get("batch") {
-            Some(f) => {
-                let b = f.count()?;
-                if !(1..=i128::from(samples)).contains(&b) {
-                    return Err(f.err(format!("{b} is out of range: batch must be an integer >= 1 and <= samples ({samples})")));
-                }
-                if !samples.is_multiple_of(b as u64) {
-                    return Err(f.err(format!(
-                        "samples = {samples} is not a multiple of batch = {b}: each batch is a whole Latin hypercube"
-                    )));
-                }
-                Some(b as u64)
-            }
-            None => None,
-        };
-        let optimise = match table.get("optimise") {
-            Some(f) => {
-                let name = f.str()?;
-                if !OPTIMISERS.contains(&name) {
-                    return Err(f.err(format!(
-                        "unknown optimisation \"{name}\" (allowed: \"phi-p\", Morris-Mitchell phi_p with p = {}, which for so large a p ranks designs as maximin does)",
-                        optimise::P
-                    )));
-                }
-                if samples > optimise::MAX_SAMPLES {
-                    return Err(f.err(format!(
-                        "an optimised Latin hypercube has at most {} samples (its strata are stored, n x d, and the optimisation grows as n^2); samples = {samples} is above it: remove optimise, or use fewer samples",
-                        optimise::MAX_SAMPLES
-                    )));
-                }
-                true
-            }
-            None => false,
-        };
-        let kind = match kind {
-            "lhs" => Kind::Lhs { batch, optimise },
-            "mc" => Kind::Mc,
-            "sobol" => Kind::Sobol,
-            _ => Kind::Saltelli,
-        };
-        return Ok(Plan::Random {
-            kind,
-            samples,
-            correlation: table.table("correlation")?,
-        });
+    Ok(())
+}
+
+/// A random design (`kind` is lhs, mc, sobol or saltelli): samples, then an lhs's batch and
+/// optimisation (other kinds' have been refused); the correlation waits for the varied inputs.
+fn random_plan<'a>(
+    table: &Table<'a>,
+    kind: &str,
+    samples_override: Option<u64>,
+) -> Result<Plan<'a>, StudyError> {
+    let samples = parse_samples(table, kind, samples_override)?;
+    let batch = parse_batch(table, samples)?;
+    let optimise = parse_optimise(table, samples)?;
+    let kind = match kind {
+        "lhs" => Kind::Lhs { batch, optimise },
+        "mc" => Kind::Mc,
+        "sobol" => Kind::Sobol,
+        _ => Kind::Saltelli,
+    };
+    Ok(Plan::Random {
+        kind,
+        samples,
+        correlation: table.table("correlation")?,
+    })
+}
+
+/// `samples` (or the runner's override of it, still located at the key): at least one, and
+/// no more than a study, or a Sobol sequence's 32-bit index, allows.
+fn parse_samples(
+    table: &Table,
+    kind: &str,
+    samples_override: Option<u64>,
+) -> Result<u64, StudyError> {
+    let field = table.get("samples").ok_or_else(|| {
+        table.missing(
+            "samples",
+            &format!("a {kind} design needs the number of points, e.g. samples = 1000"),
+        )
+    })?;
+    let n = match samples_override {
+        Some(n) => i128::from(n),
+        None => field.count()?,
+    };
+    if n < 1 {
+        return Err(field.err(format!(
+            "{n} is out of range: samples must be a positive integer"
+        )));
     }
-    match kind {
-        "grid" => Ok(Plan::Grid),
-        _ => {
-            let field = table.get("file").ok_or_else(|| {
-                table.missing(
-                    "file",
-                    "a list design needs its CSV file, e.g. file = \"points.csv\" (relative to the study file)",
-                )
-            })?;
-            let path = base_dir.join(field.str()?);
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| field.err(format!("cannot read \"{}\": {e}", path.display())))?;
-            let list = list::parse(&path, &text, |input| super::body::usable(input, body))?;
-            if list.rows.is_empty() {
-                return Err(field.err(format!("\"{}\" has no data rows", path.display())));
-            }
-            Ok(Plan::List { path, list })
-        }
+    if n > i128::from(MAX_POINTS) {
+        return Err(field.err(format!(
+            "{n} is more than the {MAX_POINTS} points a study may have"
+        )));
     }
+    if matches!(kind, "sobol" | "saltelli") && n > i128::from(sobol::INDEX_LIMIT) {
+        return Err(field.err(format!(
+            "{n} is more than the {} samples of a {kind} design (its Sobol points have 32-bit indices)",
+            sobol::INDEX_LIMIT
+        )));
+    }
+    Ok(n as u64)
+}
+
+/// An lhs's `batch`, if given: a divisor of `samples`, each batch a whole Latin hypercube.
+fn parse_batch(table: &Table, samples: u64) -> Result<Option<u64>, StudyError> {
+    let Some(f) = table.get("batch") else {
+        return Ok(None);
+    };
+    let b = f.count()?;
+    if !(1..=i128::from(samples)).contains(&b) {
+        return Err(f.err(format!(
+            "{b} is out of range: batch must be an integer >= 1 and <= samples ({samples})"
+        )));
+    }
+    if !samples.is_multiple_of(b as u64) {
+        return Err(f.err(format!(
+            "samples = {samples} is not a multiple of batch = {b}: each batch is a whole Latin hypercube"
+        )));
+    }
+    Ok(Some(b as u64))
+}
+
+/// An lhs's `optimise`, if given: one of [`OPTIMISERS`], and only up to the samples whose
+/// strata the optimisation can hold.
+fn parse_optimise(table: &Table, samples: u64) -> Result<bool, StudyError> {
+    let Some(f) = table.get("optimise") else {
+        return Ok(false);
+    };
+    let name = f.str()?;
+    if !OPTIMISERS.contains(&name) {
+        return Err(f.err(format!(
+            "unknown optimisation \"{name}\" (allowed: \"phi-p\", Morris-Mitchell phi_p with p = {}, which for so large a p ranks designs as maximin does)",
+            optimise::P
+        )));
+    }
+    if samples > optimise::MAX_SAMPLES {
+        return Err(f.err(format!(
+            "an optimised Latin hypercube has at most {} samples (its strata are stored, n x d, and the optimisation grows as n^2); samples = {samples} is above it: remove optimise, or use fewer samples",
+            optimise::MAX_SAMPLES
+        )));
+    }
+    Ok(true)
+}
+
+/// A list design: its CSV file (relative to the study file), read now, since its columns
+/// decide which inputs the file gives and which the study must.
+fn list_plan<'a>(table: &Table, base_dir: &Path, body: &Body) -> Result<Plan<'a>, StudyError> {
+    let field = table.get("file").ok_or_else(|| {
+        table.missing(
+            "file",
+            "a list design needs its CSV file, e.g. file = \"points.csv\" (relative to the study file)",
+        )
+    })?;
+    let path = base_dir.join(field.str()?);
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| field.err(format!("cannot read \"{}\": {e}", path.display())))?;
+    let list = list::parse(&path, &text, |input| super::body::usable(input, body))?;
+    if list.rows.is_empty() {
+        return Err(field.err(format!("\"{}\" has no data rows", path.display())));
+    }
+    Ok(Plan::List { path, list })
 }
 
 /// A random design over the varied inputs, checked against what its kind needs; `notes`

@@ -1,0 +1,184 @@
+//! Study-wide settings: `[shell]`'s options, `[solver]`'s shell settings and `[sph]`.
+
+use splash_models::{DryFrequency, ShellStiffness, SphSettings};
+
+use super::{GRID, SPHERE, V, assert_err, close, doc, parse_ok};
+
+#[test]
+fn shell_options_and_shell_solver_settings() {
+    let shell = "[shell]\nyoungs_modulus = \"10.5e6 psi\"\nstiffness = \"kelvin\"\n\
+                 shell_mass = \"0.1 lb\"\nchi = 0.6667";
+    let solver = "[solver]\node_rtol = 1e-8\nthesis_replica = true";
+    let text = doc(
+        "",
+        SPHERE,
+        GRID,
+        &format!("{V}\n{shell}\ndry_frequency = \"10500 Hz/in\"\n{solver}"),
+    )
+    .replace("[\"rigid-vk\"]", "[\"shell-2dof\"]");
+    let study = parse_ok(&text);
+    let o = &study.settings().shell;
+    assert_eq!(o.stiffness, ShellStiffness::Kelvin);
+    assert!(close(o.shell_mass_kg, 0.1 * 0.45359237));
+    assert_eq!(o.chi, 0.6667);
+    assert_eq!(
+        o.dry_frequency,
+        Some(DryFrequency::PerGauge(10500.0 / 0.0254))
+    );
+    assert_eq!(study.settings().solver.ode_rtol, 1e-8);
+    assert!(study.settings().solver.thesis_replica);
+    // A value, and Table V's per-gauge table.
+    let one = doc(
+        "",
+        SPHERE,
+        GRID,
+        &format!("{V}\n{shell}\ndry_frequency = \"340 Hz\""),
+    );
+    let one = parse_ok(&one);
+    assert_eq!(
+        one.settings().shell.dry_frequency,
+        Some(DryFrequency::Value(340.0))
+    );
+    let table = "dry_frequency = { table = [[\"0.032 in\", \"340 Hz\"], [\"0.050 in\", \"525 Hz\"], \
+                 [\"0.080 in\", \"835 Hz\"]] }";
+    let t = parse_ok(&doc("", SPHERE, GRID, &format!("{V}\n{shell}\n{table}")));
+    let d = t.settings().shell.dry_frequency.clone().unwrap();
+    assert!(close(d.at(0.050 * 0.0254).unwrap(), 525.0));
+    assert!(close(d.at(0.041 * 0.0254).unwrap(), 340.0 + 185.0 * 0.5));
+    assert_eq!(d.at(0.1 * 0.0254), None, "outside the table: none");
+}
+
+#[test]
+fn shell_option_errors_name_the_key() {
+    let shell = |line: &str| {
+        doc(
+            "",
+            SPHERE,
+            GRID,
+            &format!("{V}\n[shell]\nyoungs_modulus = \"70 GPa\"\n{line}"),
+        )
+    };
+    assert_err(
+        &shell("stiffness = \"stiff\""),
+        "shell.stiffness",
+        "unknown stiffness \"stiff\" (allowed: eq-2.34, max-concentrated, kelvin)",
+    );
+    assert_err(&shell("chi = 1.5"), "shell.chi", "chi must be > 0 and <= 1");
+    assert_err(&shell("chi = \"0.5\""), "shell.chi", "chi is dimensionless");
+    assert_err(
+        &shell("shell_mass = \"-1 kg\""),
+        "shell.shell_mass",
+        "must be >= 0",
+    );
+    assert_err(
+        &shell("shell_mass = 0.1"),
+        "shell.shell_mass",
+        "0.1 has no unit",
+    );
+    assert_err(
+        &shell("dry_frequency = \"340 psi\""),
+        "shell.dry_frequency",
+        "\"psi\" is a pressure or modulus unit, not a frequency unit",
+    );
+    assert_err(
+        &shell("dry_frequency = 340"),
+        "shell.dry_frequency",
+        "expected a string or a table; write a frequency (\"340 Hz\")",
+    );
+    assert_err(
+        &shell("dry_frequency = { table = [[\"0.05 in\", \"1 Hz\"], [\"0.04 in\", \"1 Hz\"]] }"),
+        "shell.dry_frequency.table[1][0]",
+        "gauges must increase",
+    );
+    assert_err(
+        &shell("dry_frequency = { table = [[\"0.05 in\"]] }"),
+        "shell.dry_frequency.table[0]",
+        "expected a [gauge, frequency] pair",
+    );
+    assert_err(
+        &shell("dry_frequency = { rows = [] }"),
+        "shell.dry_frequency",
+        "unknown key \"rows\" (allowed in dry_frequency: table)",
+    );
+    assert_err(
+        &shell("gauge = \"1 mm\""),
+        "shell",
+        "unknown key \"gauge\" (allowed: youngs_modulus, poisson, stiffness, shell_mass, chi, dry_frequency)",
+    );
+    let solver = |line: &str| doc("", SPHERE, GRID, &format!("{V}\n[solver]\n{line}"));
+    assert_err(
+        &solver("thesis_replica = 1"),
+        "solver.thesis_replica",
+        "expected true or false",
+    );
+    assert_err(
+        &solver("ode_rtol = 0.1"),
+        "solver.ode_rtol",
+        "ode_rtol must be > 0 and <= 0.01",
+    );
+}
+
+/// `[sph]`: given settings reach every case, defaults are reported only where `sph` runs,
+/// and a bad or pointless setting is refused naming its key.
+#[test]
+fn sph_settings() {
+    let wedge = "shape = \"wedge\"\ndeadrise = \"25 deg\"\nlength = \"1 m\"";
+    let with = |tables: &str| {
+        doc(
+            "",
+            wedge,
+            GRID,
+            &format!("{V}\nweight = \"60 kg\"\n{tables}"),
+        )
+        .replace("[\"rigid-vk\"]", "[\"rigid-vk\", \"sph\"]")
+    };
+    let given =
+        with("[sph]\nresolution = 40\nfilter_cutoff = \"0.2 kHz\"\nsound_speed_factor = 20");
+    let study = parse_ok(&given);
+    assert_eq!(
+        study.settings().sph,
+        SphSettings {
+            resolution: 40.0,
+            filter_cutoff_hz: 200.0,
+            sound_speed_factor: 20.0,
+        }
+    );
+    let meta = |text: &str| -> String {
+        let m: std::collections::HashMap<_, _> = parse_ok(text).metadata().into_iter().collect();
+        m["splash.defaults"].clone()
+    };
+    assert!(!meta(&given).contains("sph."), "{}", meta(&given));
+    assert!(
+        meta(&with("")).contains("solver.method = converged; sph.resolution = 20; sph.filter_cutoff = 1000 Hz; sph.sound_speed_factor = 10;"),
+        "{}",
+        meta(&with(""))
+    );
+    assert_eq!(parse_ok(&with("")).settings().sph, SphSettings::default());
+    // Without the sph model: nothing reported, and the table refused.
+    assert!(!meta(&doc("", SPHERE, GRID, V)).contains("sph."));
+    assert_err(
+        &doc("", SPHERE, GRID, &format!("{V}\n[sph]\nresolution = 40")),
+        "sph",
+        "only the sph model reads [sph]",
+    );
+    assert_err(
+        &with("[sph]\nresolution = 2"),
+        "sph.resolution",
+        "resolution must be >= 4 and < 400",
+    );
+    assert_err(
+        &with("[sph]\nsound_speed_factor = 5"),
+        "sph.sound_speed_factor",
+        "sound_speed_factor must be >= 10 and < 1000",
+    );
+    assert_err(
+        &with("[sph]\nfilter_cutoff = \"1 m\""),
+        "sph.filter_cutoff",
+        "Hz",
+    );
+    assert_err(
+        &with("[sph]\ncutoff = \"1 kHz\""),
+        "sph",
+        "unknown key \"cutoff\" (allowed: resolution, filter_cutoff, sound_speed_factor)",
+    );
+}
