@@ -31,19 +31,7 @@ pub fn run(
 ) -> Result<i32> {
     let models = crate::models_of(study);
     let inputs = other_inputs(study);
-    // Points that differ only in velocity are one combination; the first point stands for it.
-    let mut seen = HashSet::new();
-    let combos: Vec<(u64, Case)> = (0..study.n_points())
-        .map(|i| (i, study.point(i)))
-        .filter(|(_, c)| {
-            seen.insert(
-                inputs
-                    .iter()
-                    .map(|&input| c.get(input).map_or(u64::MAX, f64::to_bits))
-                    .collect::<Vec<_>>(),
-            )
-        })
-        .collect();
+    let combos = combinations(study, &inputs);
     let search = EnvelopeSearch::new(lo, hi, limit_g);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
@@ -57,65 +45,15 @@ pub fn run(
             .collect()
     });
 
-    let mut columns: Vec<(&str, Column)> = vec![
-        (
-            "combo_id",
-            Column::U64(jobs.iter().map(|&(c, _)| combos[c].0).collect()),
-        ),
-        (
-            "model",
-            Column::Text(
-                jobs.iter()
-                    .map(|&(_, m)| Some(study.models()[m].clone()))
-                    .collect(),
-            ),
-        ),
-        (
-            "status",
-            Column::Text(
-                results
-                    .iter()
-                    .map(|r| Some(r.status.as_str().to_string()))
-                    .collect(),
-            ),
-        ),
-        (
-            "message",
-            Column::Text(results.iter().map(|r| r.message.clone()).collect()),
-        ),
-    ];
-    for input in &inputs {
-        columns.push((
-            input.column(),
-            Column::F64(jobs.iter().map(|&(c, _)| combos[c].1.get(*input)).collect()),
-        ));
-    }
-    columns.push((
-        "v_max_m_s",
-        Column::F64(results.iter().map(|r| r.v_max_m_s).collect()),
-    ));
-    columns.push((
-        "peak_g",
-        Column::F64(results.iter().map(|r| r.peak_g).collect()),
-    ));
     let dir = out.join(study.name());
-    let mut metadata = study.metadata();
-    metadata.push(("splash.version".into(), env!("CARGO_PKG_VERSION").into()));
-    metadata.push(("splash.commit".into(), env!("SPLASH_COMMIT").into()));
-    metadata.push(("splash.envelope.limit_g".into(), limit_g.to_string()));
-    metadata.push((
-        "splash.envelope.velocity_range_m_s".into(),
-        format!("{lo} {hi}"),
-    ));
-    metadata.push((
-        "splash.envelope.method".into(),
-        format!(
-            "peak_g scanned at {} velocities for monotonicity, then bisection to a relative bracket of {}; v_max_m_s is the bracket's safe end",
-            search.scan, search.rtol
-        ),
-    ));
-    let table = write_table(&dir, "envelope.parquet", &columns, &metadata)
-        .context("writing envelope.parquet")?;
+    let columns = table_columns(study, &inputs, &combos, &jobs, &results);
+    let table = write_table(
+        &dir,
+        "envelope.parquet",
+        &columns,
+        &metadata(study, &search),
+    )
+    .context("writing envelope.parquet")?;
     let figure = draw(study, &inputs, &combos, &jobs, &results, limit_g, &dir)?;
 
     let count = |s: EnvelopeStatus| results.iter().filter(|r| r.status == s).count();
@@ -144,6 +82,95 @@ pub fn run(
     } else {
         crate::EXIT_OK
     })
+}
+
+/// One `(point id, case)` per combination of `inputs`: points that differ only in velocity are
+/// one combination, and the first of them stands for it.
+fn combinations(study: &Study, inputs: &[Input]) -> Vec<(u64, Case)> {
+    let mut seen = HashSet::new();
+    (0..study.n_points())
+        .map(|i| (i, study.point(i)))
+        .filter(|(_, c)| {
+            seen.insert(
+                inputs
+                    .iter()
+                    .map(|&input| c.get(input).map_or(u64::MAX, f64::to_bits))
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect()
+}
+
+/// envelope.parquet's columns: a row per (combination, model) job.
+fn table_columns<'a>(
+    study: &Study,
+    inputs: &'a [Input],
+    combos: &[(u64, Case)],
+    jobs: &[(usize, usize)],
+    results: &[EnvelopeResult],
+) -> Vec<(&'a str, Column)> {
+    let mut columns: Vec<(&str, Column)> = vec![
+        (
+            "combo_id",
+            Column::U64(jobs.iter().map(|&(c, _)| combos[c].0).collect()),
+        ),
+        (
+            "model",
+            Column::Text(
+                jobs.iter()
+                    .map(|&(_, m)| Some(study.models()[m].clone()))
+                    .collect(),
+            ),
+        ),
+        (
+            "status",
+            Column::Text(
+                results
+                    .iter()
+                    .map(|r| Some(r.status.as_str().to_string()))
+                    .collect(),
+            ),
+        ),
+        (
+            "message",
+            Column::Text(results.iter().map(|r| r.message.clone()).collect()),
+        ),
+    ];
+    for input in inputs {
+        columns.push((
+            input.column(),
+            Column::F64(jobs.iter().map(|&(c, _)| combos[c].1.get(*input)).collect()),
+        ));
+    }
+    columns.push((
+        "v_max_m_s",
+        Column::F64(results.iter().map(|r| r.v_max_m_s).collect()),
+    ));
+    columns.push((
+        "peak_g",
+        Column::F64(results.iter().map(|r| r.peak_g).collect()),
+    ));
+    columns
+}
+
+/// The study's provenance, the build, and how the search was done.
+fn metadata(study: &Study, search: &EnvelopeSearch) -> Vec<(String, String)> {
+    let mut metadata = study.provenance().key_values();
+    metadata.push(("splash.version".into(), env!("CARGO_PKG_VERSION").into()));
+    metadata.push(("splash.commit".into(), env!("SPLASH_COMMIT").into()));
+    metadata.push(("splash.envelope.limit_g".into(), search.limit_g.to_string()));
+    metadata.push((
+        "splash.envelope.velocity_range_m_s".into(),
+        format!("{} {}", search.v_min, search.v_max),
+    ));
+    metadata.push((
+        "splash.envelope.method".into(),
+        format!(
+            "peak_g scanned at {} velocities for monotonicity, then bisection to a relative bracket of {}; v_max_m_s is the bracket's safe end",
+            search.scan, search.rtol
+        ),
+    ));
+    metadata
 }
 
 /// v_max against the first input that varies across combinations, a line per model (and per

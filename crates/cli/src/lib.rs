@@ -3,17 +3,16 @@
 //! progress. This is the only crate that uses `anyhow`.
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand};
+use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use splash_core::Model;
 use splash_core::{Status, Tally};
-use splash_output::{
-    Bootstrap, SOBOL_FILE, Shard, SobolLayout, SummaryOptions, write_sobol, write_summary,
-};
+use splash_output::{Bootstrap, SOBOL_FILE, SummaryOptions, write_sobol, write_summary};
 use splash_study::Study;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
+mod args;
 mod envelope;
 mod history;
 mod merge;
@@ -23,7 +22,9 @@ mod surrogate;
 mod sweep;
 mod until;
 
-pub use sweep::{RunOptions, study_hash};
+pub use splash_sweep::RunOptions;
+
+use args::{Cli, Command, RunArgs, SurrogateCommand};
 
 /// Exit code: every run ok.
 pub const EXIT_OK: i32 = 0;
@@ -32,173 +33,12 @@ pub const EXIT_RUNS_FAILED: i32 = 1;
 /// Exit code: the study file or the command line is bad; nothing was run or written.
 pub const EXIT_BAD_INPUT: i32 = 2;
 
-#[derive(Parser, Debug)]
-#[command(
-    name = "splash",
-    version,
-    about = "Batch engine for water-impact load studies"
-)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Subcommand, Debug)]
-enum Command {
-    /// Run a study: every design point through every model, into <out>/<name>/runs.parquet
-    /// and summary.parquet.
-    Run {
-        /// The study file (TOML).
-        study: PathBuf,
-        /// Output directory; results go to <out>/<study name>/.
-        #[arg(long, default_value = "results")]
-        out: PathBuf,
-        /// Worker threads (default: one per core).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Run only shard K of N (1 <= K <= N): a contiguous 1/N of the design points, into
-        /// <out>/<name>/shards/shard-KKKKK-of-NNNNN.parquet; `splash merge` joins the shards.
-        #[arg(long, value_name = "K/N")]
-        shard: Option<Shard>,
-        /// Continue an interrupted run (or shard): keep the parts it committed, discard any
-        /// half-written or damaged one, and compute only what is missing.
-        #[arg(long)]
-        resume: bool,
-        /// No progress bar; only the final report.
-        #[arg(long)]
-        quiet: bool,
-        /// Grow the design (sobol, saltelli, mc, or lhs with batch) in doublings until the 95 %
-        /// interval of every model's P(peak_g > g_limit) has a half-width below H, or
-        /// --max-points is reached; then run the grown study as usual.
-        #[arg(long, value_name = "H")]
-        until_ci: Option<f64>,
-        /// The largest design --until-ci may grow to, in points.
-        #[arg(
-            long,
-            value_name = "N",
-            default_value_t = 1_000_000,
-            requires = "until_ci"
-        )]
-        max_points: u64,
-    },
-    /// Join the shards under DIR/shards/ into DIR/runs.parquet and summary.parquet, after
-    /// checking every shard against the sweep's manifest; lists missing or unusable shards
-    /// (`missing shards: 3,7-9`, ready for `sbatch --array=`) and merges nothing if any.
-    Merge {
-        /// The study's output directory, <out>/<name>.
-        dir: PathBuf,
-    },
-    /// Parse and validate a study and print its design size; runs nothing.
-    Check {
-        /// The study file (TOML).
-        study: PathBuf,
-    },
-    /// For every combination of the inputs other than velocity, the largest contact velocity
-    /// in the study's velocity range whose peak_g stays under the limit: <out>/<name>/
-    /// envelope.parquet and envelope.png.
-    Envelope {
-        /// The study file (TOML).
-        study: PathBuf,
-        /// The limit on peak_g, in g.
-        #[arg(long)]
-        limit_g: f64,
-        /// Output directory; results go to <out>/<study name>/.
-        #[arg(long, default_value = "results")]
-        out: PathBuf,
-        /// Worker threads (default: one per core).
-        #[arg(long)]
-        threads: Option<usize>,
-    },
-    /// One run's time history (deceleration, velocity, deflection, pressure against time) as a
-    /// stacked PNG, by re-running design point POINT of the study.
-    History {
-        /// The study file (TOML).
-        study: PathBuf,
-        /// The design point (0-based, as the point_id column).
-        #[arg(long)]
-        point: u64,
-        /// The model (default: the study's first).
-        #[arg(long)]
-        model: Option<String>,
-        /// Instants from contact to t_end.
-        #[arg(long, default_value_t = 2001)]
-        samples: usize,
-        /// Output directory; the figure goes to <out>/<name>/history-<point>-<model>.png.
-        #[arg(long, default_value = "results")]
-        out: PathBuf,
-        /// The PNG to write instead.
-        #[arg(long)]
-        png: Option<PathBuf>,
-    },
-    /// Fit a surrogate of one model's runs (sph) as a correction of a cheap one (rigid-vk),
-    /// for the sph-surrogate model.
-    Surrogate {
-        #[command(subcommand)]
-        action: SurrogateCommand,
-    },
-    /// Wall time, speed-up and parallel efficiency of a whole `splash run` per thread count:
-    /// <out>/<name>/scaling.parquet and scaling.png.
-    Scaling {
-        /// The study file (TOML).
-        study: PathBuf,
-        /// Thread counts to measure, comma-separated.
-        #[arg(long, value_delimiter = ',', default_value = "1,2")]
-        threads: Vec<usize>,
-        /// Runs per thread count; the fastest is kept.
-        #[arg(long, default_value_t = 3)]
-        repeat: usize,
-        /// Output directory; results go to <out>/<study name>/.
-        #[arg(long, default_value = "results")]
-        out: PathBuf,
-    },
-    /// A PNG scatter plot of two columns of a Parquet table (ok runs only, where the table
-    /// has a status column).
-    Plot {
-        /// The table, e.g. results/<name>/runs.parquet.
-        table: PathBuf,
-        /// Column on the x axis.
-        #[arg(long)]
-        x: String,
-        /// Column on the y axis.
-        #[arg(long)]
-        y: String,
-        /// Column that colours the points (text: a colour per value; number: a colour scale).
-        #[arg(long)]
-        color: Option<String>,
-        /// The PNG to write.
-        #[arg(long)]
-        out: PathBuf,
-    },
-}
-
-#[derive(Subcommand, Debug)]
-enum SurrogateCommand {
-    /// Fit the correction to a runs.parquet holding both models at the same points and write
-    /// the surrogate file a study names in [surrogate] file.
-    Fit {
-        /// The runs table, e.g. results/<name>/runs.parquet.
-        runs: PathBuf,
-        /// The model fitted to.
-        #[arg(long, default_value = "sph")]
-        model: String,
-        /// The cheap model corrected.
-        #[arg(long, default_value = "rigid-vk")]
-        base: String,
-        /// The study file, when the one stored in the runs cannot be re-read (a list design
-        /// whose list file is elsewhere).
-        #[arg(long)]
-        study: Option<PathBuf>,
-        /// The surrogate file to write (TOML).
-        #[arg(long)]
-        out: PathBuf,
-    },
-}
-
 /// Entry point of the binary: returns the process exit code.
 pub fn main() -> i32 {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
+            // `--help` and `--version` come here too, on stdout, and are not errors.
             let code = if e.use_stderr() {
                 EXIT_BAD_INPUT
             } else {
@@ -208,105 +48,31 @@ pub fn main() -> i32 {
             return code;
         }
     };
-    let outcome = match cli.command {
-        Command::Check { study } => load(&study).map(|s| {
-            check(&s);
-            EXIT_OK
-        }),
-        Command::Run {
-            study,
-            out,
-            threads,
-            shard,
-            resume,
-            quiet,
-            until_ci,
-            max_points,
-        } => {
-            let opts = RunOptions {
-                threads,
-                progress: !quiet,
-                resume,
-            };
-            let checked = load(&study).and_then(|s| {
-                for note in s.notes() {
-                    eprintln!("note: {note}");
-                }
-                if let Some(k) = shard {
-                    anyhow::ensure!(
-                        k.count <= s.n_points(),
-                        "--shard {k}: the study has {} design points, so N may be at most {} \
-                         (the form is K/N with 1 <= K <= N)",
-                        s.n_points(),
-                        s.n_points()
-                    );
-                }
-                Ok(s)
-            });
-            let checked = match (checked, until_ci) {
-                (Ok(_), Some(_)) if shard.is_some() => Err(anyhow::anyhow!(
-                    "--until-ci decides the study's size, so it cannot run one --shard of it"
-                )),
-                (Ok(s), Some(h)) => {
-                    let target = until::UntilCi {
-                        half_width: h,
-                        max_points,
-                    };
-                    println!(
-                        "study {}: growing until the exceedance interval is ±{h}",
-                        s.name()
-                    );
-                    until::grow(&s, target, threads, &mut |l| println!("{l}")).map(|g| {
-                        for l in until::describe(&g) {
-                            println!("{l}");
-                        }
-                        g.study
-                    })
-                }
-                (c, _) => c,
-            };
-            match checked {
-                Ok(s) => match shard {
-                    Some(k) => sweep::run_shard(&s, &study, &out, k, &opts),
-                    None => run(&s, &out, &opts),
-                }
-                .or_else(|e| {
-                    eprintln!("error: {e:#}");
-                    Ok(sweep::exit_code_of(&e))
-                }),
-                Err(e) => Err(e),
-            }
-        }
-        Command::Merge { dir } => crate::merge::merge(&dir).or_else(|e| {
+    match dispatch(cli.command) {
+        Ok(code) => code,
+        Err(e) => {
             eprintln!("error: {e:#}");
-            Ok(EXIT_RUNS_FAILED)
-        }),
+            EXIT_BAD_INPUT
+        }
+    }
+}
+
+/// Runs one subcommand. An `Err` is bad input (exit 2, nothing run); a command that got as far
+/// as running reports its own failures and returns their exit code.
+fn dispatch(command: Command) -> Result<i32> {
+    match command {
+        Command::Check { study } => {
+            check(&load(&study)?);
+            Ok(EXIT_OK)
+        }
+        Command::Run(args) => run_command(args),
+        Command::Merge { dir } => Ok(reported(crate::merge::merge(&dir))),
         Command::Envelope {
             study,
             limit_g,
             out,
             threads,
-        } => {
-            let checked = load(&study).and_then(|s| {
-                anyhow::ensure!(
-                    limit_g.is_finite() && limit_g > 0.0,
-                    "--limit-g {limit_g}: the limit must be a positive number of g"
-                );
-                let range = s
-                    .velocity_range()
-                    .with_context(|| format!("{}", study.display()))?;
-                Ok((s, range))
-            });
-            match checked {
-                Ok((s, range)) => {
-                    crate::envelope::run(&s, range, limit_g, &out, threads).or_else(|e| {
-                        eprintln!("error: {e:#}");
-                        Ok(EXIT_RUNS_FAILED)
-                    })
-                }
-                Err(e) => Err(e),
-            }
-        }
+        } => envelope_command(&study, limit_g, &out, threads),
         Command::History {
             study,
             point,
@@ -314,12 +80,12 @@ pub fn main() -> i32 {
             samples,
             out,
             png,
-        } => load(&study)
-            .and_then(|s| crate::history::history(&s, point, model.as_deref(), samples, &out, png))
-            .map(|path| {
-                println!("wrote {}", path.display());
-                EXIT_OK
-            }),
+        } => {
+            let s = load(&study)?;
+            let path = crate::history::history(&s, point, model.as_deref(), samples, &out, png)?;
+            println!("wrote {}", path.display());
+            Ok(EXIT_OK)
+        }
         Command::Surrogate {
             action:
                 SurrogateCommand::Fit {
@@ -330,54 +96,129 @@ pub fn main() -> i32 {
                     out,
                 },
         } => {
-            crate::surrogate::fit_file(&runs, &model, &base, study.as_deref(), &out).map(|lines| {
-                for l in lines {
-                    println!("{l}");
-                }
-                println!("wrote {}", out.display());
-                EXIT_OK
-            })
+            let lines = crate::surrogate::fit_file(&runs, &model, &base, study.as_deref(), &out)?;
+            for l in lines {
+                println!("{l}");
+            }
+            println!("wrote {}", out.display());
+            Ok(EXIT_OK)
         }
         Command::Scaling {
             study,
             threads,
             repeat,
             out,
-        } => load(&study)
-            .and_then(|s| crate::scaling::scaling(&s, &threads, repeat, &out))
-            .map(|(points, table, figure)| {
-                println!("threads  wall (s)  runs/s      speed-up  efficiency");
-                for p in &points {
-                    println!(
-                        "{:>7}  {:>8.3}  {:>10.0}  {:>8.3}  {:>9.1} %",
-                        p.threads,
-                        p.wall_s,
-                        p.runs_per_s,
-                        p.speedup,
-                        100.0 * p.efficiency
-                    );
-                }
-                println!("wrote {} and {}", table.display(), figure.display());
-                EXIT_OK
-            }),
+        } => scaling_command(&study, &threads, repeat, &out),
         Command::Plot {
             table,
             x,
             y,
             color,
             out,
-        } => crate::plot::scatter(&table, &x, &y, color.as_deref(), &out).map(|_| {
+        } => {
+            crate::plot::scatter(&table, &x, &y, color.as_deref(), &out)?;
             println!("wrote {}", out.display());
-            EXIT_OK
-        }),
-    };
-    match outcome {
-        Ok(code) => code,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            EXIT_BAD_INPUT
+            Ok(EXIT_OK)
         }
     }
+}
+
+/// The exit code of a command that ran: its own, or, when it could not finish, the error
+/// printed and [`EXIT_RUNS_FAILED`].
+fn reported(outcome: Result<i32>) -> i32 {
+    outcome.unwrap_or_else(|e| {
+        eprintln!("error: {e:#}");
+        EXIT_RUNS_FAILED
+    })
+}
+
+/// `splash run`: checks the study and the shard against it, grows the design first under
+/// `--until-ci`, then runs the whole study or one shard.
+fn run_command(args: RunArgs) -> Result<i32> {
+    let opts = RunOptions {
+        threads: args.threads,
+        resume: args.resume,
+    };
+    let progress = !args.quiet;
+    let mut study = load(&args.study)?;
+    for note in study.notes() {
+        eprintln!("note: {note}");
+    }
+    if let Some(k) = args.shard {
+        anyhow::ensure!(
+            k.count <= study.n_points(),
+            "--shard {k}: the study has {} design points, so N may be at most {} \
+             (the form is K/N with 1 <= K <= N)",
+            study.n_points(),
+            study.n_points()
+        );
+    }
+    if let Some(h) = args.until_ci {
+        anyhow::ensure!(
+            args.shard.is_none(),
+            "--until-ci decides the study's size, so it cannot run one --shard of it"
+        );
+        study = grown(&study, h, args.max_points, args.threads)?;
+    }
+    let outcome = match args.shard {
+        Some(k) => sweep::run_shard(&study, &args.study, &args.out, k, &opts, progress),
+        None => run(&study, &args.out, &opts, progress),
+    };
+    Ok(outcome.unwrap_or_else(|e| {
+        eprintln!("error: {e:#}");
+        sweep::exit_code_of(&e)
+    }))
+}
+
+/// The study grown (`--until-ci H`) until every model's exceedance interval is within ±H.
+fn grown(study: &Study, half_width: f64, max_points: u64, threads: Option<usize>) -> Result<Study> {
+    let target = until::UntilCi {
+        half_width,
+        max_points,
+    };
+    println!(
+        "study {}: growing until the exceedance interval is ±{half_width}",
+        study.name()
+    );
+    let g = until::grow(study, target, threads, &mut |l| println!("{l}"))?;
+    for l in until::describe(&g) {
+        println!("{l}");
+    }
+    Ok(g.study)
+}
+
+/// `splash envelope`: checks the limit and the study's velocity range, then computes.
+fn envelope_command(study: &Path, limit_g: f64, out: &Path, threads: Option<usize>) -> Result<i32> {
+    let s = load(study)?;
+    anyhow::ensure!(
+        limit_g.is_finite() && limit_g > 0.0,
+        "--limit-g {limit_g}: the limit must be a positive number of g"
+    );
+    let range = s
+        .velocity_range()
+        .with_context(|| format!("{}", study.display()))?;
+    Ok(reported(crate::envelope::run(
+        &s, range, limit_g, out, threads,
+    )))
+}
+
+/// `splash scaling`: measures, then prints the table of figures.
+fn scaling_command(study: &Path, threads: &[usize], repeat: usize, out: &Path) -> Result<i32> {
+    let s = load(study)?;
+    let (points, table, figure) = crate::scaling::scaling(&s, threads, repeat, out)?;
+    println!("threads  wall (s)  runs/s      speed-up  efficiency");
+    for p in &points {
+        println!(
+            "{:>7}  {:>8.3}  {:>10.0}  {:>8.3}  {:>9.1} %",
+            p.threads,
+            p.wall_s,
+            p.runs_per_s,
+            p.speedup,
+            100.0 * p.efficiency
+        );
+    }
+    println!("wrote {} and {}", table.display(), figure.display());
+    Ok(EXIT_OK)
 }
 
 fn load(path: &Path) -> Result<Study> {
@@ -417,8 +258,8 @@ fn check(study: &Study) {
     }
 }
 
-fn run(study: &Study, out: &Path, opts: &RunOptions) -> Result<i32> {
-    let report = sweep::run_whole(study, out, opts)?;
+fn run(study: &Study, out: &Path, opts: &RunOptions, progress: bool) -> Result<i32> {
+    let report = sweep::run_whole(study, out, opts, progress)?;
     report.print(study);
     Ok(if report.tally.not_ok() > 0 {
         EXIT_RUNS_FAILED
@@ -458,10 +299,9 @@ pub fn run_study(
 ) -> Result<RunReport> {
     let opts = RunOptions {
         threads,
-        progress,
         resume: false,
     };
-    sweep::run_whole(study, out, &opts)
+    sweep::run_whole(study, out, &opts, progress)
 }
 
 /// summary.parquet and peak_g.png next to a finished runs.parquet: what `splash run` and
@@ -487,10 +327,7 @@ fn summarize(
             let dir = runs.parent().unwrap_or(Path::new("."));
             let out = write_sobol(
                 runs,
-                &SobolLayout {
-                    base: layout.base,
-                    inputs: layout.columns.iter().map(|c| c.to_string()).collect(),
-                },
+                &layout,
                 &dir.join(SOBOL_FILE),
                 &Bootstrap {
                     seed: study.seed(),

@@ -52,10 +52,9 @@ pub fn scaling(
             let _ = std::fs::remove_dir_all(&scratch);
             let opts = RunOptions {
                 threads: Some(t),
-                progress: false,
                 resume: false,
             };
-            let report = run_whole(study, &scratch, &opts)
+            let report = run_whole(study, &scratch, &opts, false)
                 .with_context(|| format!("running {} on {t} threads", study.name()))?;
             best = best.min(report.seconds);
             runs = report.tally.runs;

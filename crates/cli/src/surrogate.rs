@@ -5,8 +5,8 @@
 //! in the model.
 
 use anyhow::{Context, Result, bail, ensure};
-use splash_core::{ColumnKind, Input, Output};
-use splash_models::surrogate::{CORRECTED, TrainingSet, fit};
+use splash_core::{ColumnKind, Input, Output, Provenance};
+use splash_models::surrogate::{CORRECTED, Surrogate, TrainingSet, fit};
 use splash_output::{Column, read_columns, read_metadata};
 use splash_study::Study;
 use splash_study::surrogate_file;
@@ -21,42 +21,20 @@ pub fn fit_file(
     study_override: Option<&Path>,
     out: &Path,
 ) -> Result<Vec<String>> {
-    let meta: HashMap<String, String> = read_metadata(runs)
-        .with_context(|| format!("reading {}", runs.display()))?
-        .into_iter()
-        .collect();
-    let models: Vec<&str> = meta
-        .get("splash.models")
-        .map(|m| m.split(',').collect())
-        .unwrap_or_default();
+    let metadata = read_metadata(runs).with_context(|| format!("reading {}", runs.display()))?;
+    let provenance = Provenance::from_key_values(&metadata)
+        .with_context(|| format!("{} carries no study provenance", runs.display()))?;
+    let models = &provenance.models;
     for m in [target, base] {
         ensure!(
-            models.contains(&m),
+            models.iter().any(|n| n == m),
             "{} holds the models {}; the fit needs both {target} and {base} at the same points \
              (add \"{m}\" to the study's models and run it again)",
             runs.display(),
             models.join(", ")
         );
     }
-    // The training cases' fixed inputs (body, water, material) come from the study, which the
-    // runs file carries; a list design needs its list file, so it may be given explicitly.
-    let study = match study_override {
-        Some(path) => {
-            Study::from_path(path).with_context(|| format!("reading {}", path.display()))?
-        }
-        None => {
-            let text = meta.get("splash.study_toml").with_context(|| {
-                format!("{} carries no study (splash.study_toml)", runs.display())
-            })?;
-            let dir = runs.parent().unwrap_or(Path::new("."));
-            Study::from_toml_str(text, dir).with_context(|| {
-                format!(
-                    "re-reading the study stored in {} (for a list design, pass --study STUDY.toml)",
-                    runs.display()
-                )
-            })?
-        }
-    };
+    let study = source_study(runs, &provenance, study_override)?;
     let template = study.point(0);
 
     let columns = study.columns();
@@ -73,23 +51,7 @@ pub fn fit_file(
             runs.display()
         );
     };
-
-    // Rows of each point: the target's and the base's.
-    let mut rows: HashMap<u64, [Option<usize>; 2]> = HashMap::new();
-    for (i, m) in model.iter().enumerate() {
-        let slot = match m.as_deref() {
-            Some(m) if m == target => 0,
-            Some(m) if m == base => 1,
-            _ => continue,
-        };
-        rows.entry(point[i]).or_default()[slot] = Some(i);
-    }
-    let mut pairs: Vec<(u64, usize, usize)> = rows
-        .into_iter()
-        .filter_map(|(p, [t, b])| Some((p, t?, b?)))
-        .collect();
-    pairs.sort_unstable();
-    let ok = |i: usize| status[i].as_deref() == Some("ok");
+    let pairs = paired_rows(point, model, target, base);
 
     // Inputs: every input column that has a value, then every fixed property of the
     // training body (constant: the surrogate refuses a case that differs).
@@ -113,6 +75,7 @@ pub fn fit_file(
             inputs.push((input.column().to_string(), vec![v; pairs.len()]));
         }
     }
+    let ok = |i: usize| status[i].as_deref() == Some("ok");
     let outputs = CORRECTED
         .iter()
         .map(|&o| {
@@ -141,11 +104,58 @@ pub fn fit_file(
     let tmp = out.with_extension("toml.partial");
     std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
     std::fs::rename(&tmp, out).with_context(|| format!("writing {}", out.display()))?;
+    Ok(report(&fitted, pairs.len()))
+}
 
+/// The study the runs came from. The training cases' fixed inputs (body, water, material) come
+/// from it; the runs file carries its text, but a list design needs its list file, so the
+/// study may be given explicitly.
+fn source_study(runs: &Path, provenance: &Provenance, given: Option<&Path>) -> Result<Study> {
+    match given {
+        Some(path) => Study::from_path(path).with_context(|| format!("reading {}", path.display())),
+        None => {
+            let dir = runs.parent().unwrap_or(Path::new("."));
+            Study::from_toml_str(&provenance.study_toml, dir).with_context(|| {
+                format!(
+                    "re-reading the study stored in {} (for a list design, pass --study STUDY.toml)",
+                    runs.display()
+                )
+            })
+        }
+    }
+}
+
+/// `(point, target row, base row)` of every point that has a row of both models, by point.
+fn paired_rows(
+    point: &[u64],
+    model: &[Option<String>],
+    target: &str,
+    base: &str,
+) -> Vec<(u64, usize, usize)> {
+    let mut rows: HashMap<u64, [Option<usize>; 2]> = HashMap::new();
+    for (i, m) in model.iter().enumerate() {
+        let slot = match m.as_deref() {
+            Some(m) if m == target => 0,
+            Some(m) if m == base => 1,
+            _ => continue,
+        };
+        rows.entry(point[i]).or_default()[slot] = Some(i);
+    }
+    let mut pairs: Vec<(u64, usize, usize)> = rows
+        .into_iter()
+        .filter_map(|(p, [t, b])| Some((p, t?, b?)))
+        .collect();
+    pairs.sort_unstable();
+    pairs
+}
+
+/// What was fitted: the inputs' ranges, then each correction's degree and errors.
+fn report(fitted: &Surrogate, n_pairs: usize) -> Vec<String> {
     let mut report = vec![format!(
-        "{target} over {base} on a {}: {} paired points, inputs {}",
+        "{} over {} on a {}: {n_pairs} paired points, inputs {}",
+        fitted.target,
+        fitted.base,
         fitted.shape,
-        pairs.len(),
         fitted
             .inputs
             .iter()
@@ -164,5 +174,5 @@ pub fn fit_file(
             100.0 * c.train_rms.exp_m1()
         ));
     }
-    Ok(report)
+    report
 }

@@ -526,7 +526,11 @@ mod tests {
         }
         let mut draws: Vec<u8> = INPUTS.iter().map(|s| s.draw).collect();
         draws.sort_unstable();
-        assert_eq!(draws, (0..N_INPUTS as u8).collect::<Vec<_>>(), "draws are 0..N, each once");
+        assert_eq!(
+            draws,
+            (0..N_INPUTS as u8).collect::<Vec<_>>(),
+            "draws are 0..N, each once"
+        );
         assert_eq!(Input::x(0), Input::X1);
         assert_eq!(Input::x(7).column(), "x8");
     }

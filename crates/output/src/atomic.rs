@@ -60,7 +60,7 @@ impl PartialFile {
 
 /// Creates `dir` (and its parents) so that the new entry survives a power cut: a part
 /// committed inside a directory whose own name was never made durable could vanish with it.
-pub(crate) fn create_dir_durably(dir: &Path) -> Result<(), OutputError> {
+pub fn create_dir_durably(dir: &Path) -> Result<(), OutputError> {
     if dir.is_dir() {
         return Ok(());
     }
@@ -70,7 +70,7 @@ pub(crate) fn create_dir_durably(dir: &Path) -> Result<(), OutputError> {
 
 /// fsync the directory holding `path`, so the rename is durable. Only Unix lets one open a
 /// directory for this; elsewhere the rename's own guarantees are all there is.
-pub(crate) fn sync_dir(path: &Path) -> Result<(), OutputError> {
+pub fn sync_dir(path: &Path) -> Result<(), OutputError> {
     #[cfg(unix)]
     if let Some(dir) = path.parent() {
         let dir = if dir.as_os_str().is_empty() {

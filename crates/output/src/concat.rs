@@ -1,4 +1,5 @@
-//! Joining pieces (parts, shards) into one runs table with the row groups a single
+//! Joining pieces of a runs table (a sweep's parts or shards: runs tables that each hold a
+//! contiguous range of run_ids) into one runs table with the row groups a single
 //! uninterrupted run would have written.
 //!
 //! The final table's row groups are on a fixed grid of run_id: group g holds the runs
@@ -25,9 +26,8 @@ use parquet::file::metadata::{PageIndexPolicy, ParquetMetaData, ParquetMetaDataR
 use parquet::file::writer::SerializedFileWriter;
 
 use crate::atomic::PartialFile;
-use crate::piece::Piece;
 use crate::runs::{runs_schema, writer_properties};
-use crate::{OutputError, ROW_GROUP_ROWS, RunsLayout, SweepError};
+use crate::{OutputError, ROW_GROUP_ROWS, RunsLayout};
 
 /// The number of rows of each row group of the Parquet file at `path`, in file order (the
 /// footer only is read): how a test or a user checks that a joined table has the row groups
@@ -48,24 +48,24 @@ pub fn row_group_rows(path: &Path) -> Result<Vec<u64>, OutputError> {
 const REENCODE_BATCH: usize = 1 << 13;
 
 /// Writes `<dir>/<name>` (through `<name>.partial`, fsync and rename) holding the rows of
-/// `pieces` in order, with row groups on the grid of [`ROW_GROUP_ROWS`] run_ids, the
-/// columns of `layout`, and `metadata` (plus the units note) as its key-value and arrow
-/// schema metadata. The pieces must follow each other without gap or overlap; they are
-/// expected to have been checked ([`crate::check_piece`]). Memory: one row group's encoded
-/// pages at most, whatever the number of rows.
-pub fn concat_pieces(
-    pieces: &[Piece],
+/// `pieces` in order, each a runs table file and the run_ids it holds, with row groups on the
+/// grid of [`ROW_GROUP_ROWS`] run_ids, the columns of `layout`, and `metadata` (plus the units
+/// note) as its key-value and arrow schema metadata. The pieces must follow each other without
+/// gap or overlap; they are expected to have been checked (splash-sweep's `check_piece`).
+/// Memory: one row group's encoded pages at most, whatever the number of rows.
+pub fn concat_runs(
+    pieces: &[(&Path, Range<u64>)],
     dir: &Path,
     name: &str,
     layout: &RunsLayout,
     metadata: Vec<(String, String)>,
-) -> Result<PathBuf, SweepError> {
+) -> Result<PathBuf, OutputError> {
     for w in pieces.windows(2) {
-        if w[1].runs.start != w[0].runs.end {
-            return Err(SweepError::NotContiguous {
-                path: w[1].path.clone(),
-                start: w[1].runs.start,
-                previous_end: w[0].runs.end,
+        if w[1].1.start != w[0].1.end {
+            return Err(OutputError::NotContiguous {
+                path: w[1].0.to_path_buf(),
+                start: w[1].1.start,
+                previous_end: w[0].1.end,
             });
         }
     }
@@ -87,21 +87,18 @@ pub fn concat_pieces(
             file_writer,
             factory,
             schema,
-            total: pieces.first().map_or(0, |p| p.runs.start)
-                ..pieces.last().map_or(0, |p| p.runs.end),
+            total: pieces.first().map_or(0, |p| p.1.start)..pieces.last().map_or(0, |p| p.1.end),
             pending: None,
         };
-        for piece in pieces {
-            join.piece(piece)?;
+        for (path, runs) in pieces {
+            join.piece(path, runs)?;
         }
         join.flush_pending()?;
         let mut file_writer = join.file_writer;
         file_writer
             .finish()
             .map_err(|e| OutputError::parquet(&partial.partial, e))?;
-        partial
-            .commit(file_writer.inner())
-            .map_err(SweepError::from)
+        partial.commit(file_writer.inner())
     })();
     if result.is_err() {
         partial.discard();
@@ -125,8 +122,8 @@ struct Join<'a> {
 }
 
 impl Join<'_> {
-    fn parquet(&self, e: parquet::errors::ParquetError) -> SweepError {
-        OutputError::parquet(self.out, e).into()
+    fn parquet(&self, e: parquet::errors::ParquetError) -> OutputError {
+        OutputError::parquet(self.out, e)
     }
 
     /// The runs of grid group `g` within the table.
@@ -135,26 +132,24 @@ impl Join<'_> {
         (g * r).max(self.total.start)..((g + 1) * r).min(self.total.end)
     }
 
-    fn piece(&mut self, piece: &Piece) -> Result<(), SweepError> {
-        let file =
-            File::open(&piece.path).map_err(|e| OutputError::io(&piece.path, "cannot open", e))?;
+    fn piece(&mut self, path: &Path, piece_runs: &Range<u64>) -> Result<(), OutputError> {
+        let file = File::open(path).map_err(|e| OutputError::io(path, "cannot open", e))?;
         // The page index is copied with a group, so readers that prune pages keep working.
         let meta: ParquetMetaData = ParquetMetaDataReader::new()
             .with_page_index_policy(PageIndexPolicy::Optional)
             .parse_and_finish(&file)
-            .map_err(|e| OutputError::parquet(&piece.path, e))?;
+            .map_err(|e| OutputError::parquet(path, e))?;
         if meta.file_metadata().schema_descr().root_schema()
             != self.file_writer.schema_descr().root_schema()
         {
             return Err(OutputError::schema(
-                &piece.path,
+                path,
                 "*",
                 "the piece's parquet schema differs from the table being joined",
-            )
-            .into());
+            ));
         }
         let meta = Arc::new(meta);
-        let mut start = piece.runs.start;
+        let mut start = piece_runs.start;
         for (i, rg) in meta.row_groups().iter().enumerate() {
             let runs = start..start + rg.num_rows() as u64;
             start = runs.end;
@@ -164,11 +159,10 @@ impl Join<'_> {
             let g = runs.start / ROW_GROUP_ROWS as u64;
             if (runs.end - 1) / ROW_GROUP_ROWS as u64 != g {
                 return Err(OutputError::schema(
-                    &piece.path,
+                    path,
                     "run_id",
                     format!("row group {i} (runs {runs:?}) straddles two row groups of the table"),
-                )
-                .into());
+                ));
             }
             if self.pending.as_ref().is_some_and(|p| p.group != g) {
                 self.flush_pending()?;
@@ -176,20 +170,19 @@ impl Join<'_> {
             if self.pending.is_none() && runs == self.group_range(g) {
                 self.copy_group(&file, &meta, i)?;
             } else {
-                self.reencode_group(&piece.path, &file, &meta, i, g)?;
+                self.reencode_group(path, &file, &meta, i, g)?;
             }
         }
-        if start != piece.runs.end {
+        if start != piece_runs.end {
             return Err(OutputError::schema(
-                &piece.path,
+                path,
                 "run_id",
                 format!(
                     "{} rows for runs {:?}",
-                    start - piece.runs.start,
-                    piece.runs
+                    start - piece_runs.start,
+                    piece_runs
                 ),
-            )
-            .into());
+            ));
         }
         Ok(())
     }
@@ -200,7 +193,7 @@ impl Join<'_> {
         file: &File,
         meta: &ParquetMetaData,
         i: usize,
-    ) -> Result<(), SweepError> {
+    ) -> Result<(), OutputError> {
         let rg = meta.row_group(i);
         let page_index = meta.page_index();
         let out = self.out;
@@ -233,7 +226,7 @@ impl Join<'_> {
         meta: &Arc<ParquetMetaData>,
         i: usize,
         g: u64,
-    ) -> Result<(), SweepError> {
+    ) -> Result<(), OutputError> {
         if self.pending.is_none() {
             let index = self.file_writer.flushed_row_groups().len();
             let writers = self
@@ -272,7 +265,7 @@ impl Join<'_> {
     }
 
     /// Closes the group being encoded, if any, and appends it to the table.
-    fn flush_pending(&mut self) -> Result<(), SweepError> {
+    fn flush_pending(&mut self) -> Result<(), OutputError> {
         let Some(pending) = self.pending.take() else {
             return Ok(());
         };
@@ -291,136 +284,5 @@ impl Join<'_> {
             .close()
             .map_err(|e| OutputError::parquet(self.out, e))?;
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::parts::{PartsDir, part_ranges};
-    use crate::piece::STUDY_HASH_KEY;
-    use crate::testutil::{TempDir, layout, sample_rows};
-    use crate::{RunsWriter, data_digest};
-    use splash_core::RowSink;
-
-    fn group_rows(path: &Path) -> Vec<u64> {
-        row_group_rows(path).unwrap()
-    }
-
-    /// Parts of every size, and pieces cut anywhere, join into the same data and the same
-    /// row groups as one streamed table: the copy path, the re-encode path and a mix.
-    #[test]
-    fn joined_pieces_equal_one_streamed_table() {
-        let tmp = TempDir::new("concat");
-        let r = ROW_GROUP_ROWS as u64;
-        let total = 2 * r + 1000;
-        let rows = sample_rows(total as usize);
-        let meta = vec![(STUDY_HASH_KEY.to_string(), "h".to_string())];
-        let mut w = RunsWriter::create(tmp.path(), layout(), meta.clone()).unwrap();
-        for c in rows.chunks(10_000) {
-            w.write_rows(c).unwrap();
-        }
-        let whole = w.finish().unwrap();
-        let expected = data_digest(&whole, &[]).unwrap();
-        assert_eq!(group_rows(&whole), [r, r, 1000]);
-
-        // (name, part size, cut points of the pieces): whole groups copied; small parts
-        // re-encoded; two pieces cut inside a group (one group of each kind).
-        let cases: [(&str, u64, &[u64]); 3] = [
-            ("copy", r, &[]),
-            ("small-parts", r / 4, &[]),
-            ("cut", r, &[r + 17]),
-        ];
-        for (name, part, cuts) in cases {
-            let mut bounds = vec![0];
-            bounds.extend_from_slice(cuts);
-            bounds.push(total);
-            let mut pieces = Vec::new();
-            for (k, b) in bounds.windows(2).enumerate() {
-                let dir = PartsDir::open(&tmp.path().join(format!("{name}-{k}"))).unwrap();
-                let todo = part_ranges(part, b[0]..b[1]);
-                let mut pw = dir.writer(part, todo, layout(), meta.clone());
-                for c in rows[b[0] as usize..b[1] as usize].chunks(7_777) {
-                    pw.write_rows(c).unwrap();
-                }
-                pieces.extend(pw.finish().unwrap());
-            }
-            let out = concat_pieces(
-                &pieces,
-                &tmp.path().join(name),
-                "runs.parquet",
-                &layout(),
-                meta.clone(),
-            )
-            .unwrap();
-            assert_eq!(data_digest(&out, &[]).unwrap(), expected, "{name}");
-            assert_eq!(group_rows(&out), [r, r, 1000], "{name}");
-            let got = crate::read_metadata(&out).unwrap();
-            assert_eq!(got[0], meta[0], "{name}: the caller's metadata");
-        }
-    }
-
-    #[test]
-    fn pieces_with_a_gap_are_refused() {
-        let tmp = TempDir::new("concat-gap");
-        let dir = PartsDir::open(&tmp.path().join("p")).unwrap();
-        let rows = sample_rows(40);
-        let meta = vec![(STUDY_HASH_KEY.to_string(), "h".to_string())];
-        let mut w = dir.writer(8, vec![0..8, 16..24], layout(), meta.clone());
-        w.write_rows(&rows[0..8]).unwrap();
-        w.write_rows(&rows[16..24]).unwrap();
-        let pieces = w.finish().unwrap();
-        let err = concat_pieces(&pieces, tmp.path(), "out.parquet", &layout(), meta).unwrap_err();
-        assert!(matches!(
-            err,
-            SweepError::NotContiguous {
-                start: 16,
-                previous_end: 8,
-                ..
-            }
-        ));
-        assert!(!tmp.path().join("out.parquet").exists());
-        assert!(!tmp.path().join("out.parquet.partial").exists());
-    }
-}
-
-#[cfg(test)]
-mod timing {
-    use super::*;
-    use crate::parts::{PartsDir, part_ranges};
-    use crate::piece::STUDY_HASH_KEY;
-    use crate::testutil::{TempDir, layout, sample_rows};
-    use splash_core::RowSink;
-
-    /// Time of joining 10^6 rows of whole-row-group parts (the copy path) and of parts an
-    /// eighth of a row group (the re-encode path), best of three. Run in release:
-    /// `cargo test --release -p splash-output join_rate -- --ignored --nocapture`.
-    #[test]
-    #[ignore = "timing; run in release"]
-    fn join_rate_1e6_rows() {
-        let rows = sample_rows(1_000_000);
-        let layout = layout();
-        let meta = vec![(STUDY_HASH_KEY.to_string(), "h".to_string())];
-        for part in [ROW_GROUP_ROWS as u64, ROW_GROUP_ROWS as u64 / 8] {
-            let tmp = TempDir::new("join-rate");
-            let dir = PartsDir::open(&tmp.path().join("parts")).unwrap();
-            let mut w = dir.writer(
-                part,
-                part_ranges(part, 0..1_000_000),
-                layout.clone(),
-                meta.clone(),
-            );
-            for c in rows.chunks(8192) {
-                w.write_rows(c).unwrap();
-            }
-            let pieces = w.finish().unwrap();
-            let mut best = f64::INFINITY;
-            for _ in 0..3 {
-                let t0 = std::time::Instant::now();
-                concat_pieces(&pieces, tmp.path(), "runs.parquet", &layout, meta.clone()).unwrap();
-                best = best.min(t0.elapsed().as_secs_f64());
-            }
-            println!("join of {} parts of {part} runs: {best:.3} s", pieces.len());
-        }
     }
 }

@@ -1,7 +1,7 @@
 //! A digest of a table's data: every column but the ones named, values in row order, so two
 //! runs of the same study can be compared for bit-identical data (rapier pins golden hashes of
-//! its simulations the same way). File bytes are not compared: compression and page layout
-//! may legitimately differ, the decoded data may not.
+//! its simulations the same way), hashed with splash-core's FNV-1a. File bytes are not
+//! compared: compression and page layout may legitimately differ, the decoded data may not.
 
 use std::fs::File;
 use std::path::Path;
@@ -11,20 +11,9 @@ use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, UInt64Type};
 use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use splash_core::fnv::Fnv;
 
 use crate::OutputError;
-
-/// FNV-1a, 64-bit: tiny, stable across platforms and Rust versions (std's hasher is not).
-struct Fnv(u64);
-
-impl Fnv {
-    fn bytes(&mut self, b: &[u8]) {
-        for &x in b {
-            self.0 ^= x as u64;
-            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-}
 
 /// Digest of every column of the Parquet file at `path` except `skip` (e.g. `elapsed_s`):
 /// column names, then each value's bits (nulls marked apart from every value), in file order.
@@ -34,7 +23,7 @@ pub fn data_digest(path: &Path, skip: &[&str]) -> Result<u64, OutputError> {
         .map_err(|e| OutputError::parquet(path, e))?
         .build()
         .map_err(|e| OutputError::parquet(path, e))?;
-    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    let mut h = Fnv::new();
     let mut named = false;
     for batch in reader {
         let batch = batch.map_err(|e| OutputError::arrow(path, e))?;
@@ -82,5 +71,5 @@ pub fn data_digest(path: &Path, skip: &[&str]) -> Result<u64, OutputError> {
             }
         }
     }
-    Ok(h.0)
+    Ok(h.finish())
 }

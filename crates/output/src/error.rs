@@ -63,6 +63,16 @@ pub enum OutputError {
         /// What is wrong with it.
         problem: String,
     },
+    /// Pieces to join do not follow each other (a gap or an overlap of run_ids).
+    #[error("{}: its run_ids start at {start}, but the previous piece ends at {previous_end}", path.display())]
+    NotContiguous {
+        /// The piece that does not follow.
+        path: PathBuf,
+        /// Its first run_id.
+        start: u64,
+        /// Where the previous one ended.
+        previous_end: u64,
+    },
     /// `write_rows` was called after a previous write failed; the partial file is unusable.
     #[error("{}: an earlier write failed; the file cannot be completed", path.display())]
     Poisoned {

@@ -1,5 +1,8 @@
-//! Parquet output of a Splash study: `runs.parquet` (one row per run) and `summary.parquet`
-//! (one row per model and output), with provenance in the files' key-value metadata.
+//! Rows to Parquet and back: `runs.parquet` (one row per run, streamed by [`RunsWriter`] and
+//! joined from pieces by [`concat_runs`]), the tables derived from it (`summary.parquet`,
+//! `sobol.parquet`), small whole tables, and columns, footers and digests read back, with
+//! provenance in the files' key-value metadata. When and where a sweep writes them (its parts,
+//! shards and their checks) is splash-sweep's.
 //!
 //! This is the only crate that links arrow and parquet, so that the physics and the runner
 //! build and test in seconds.
@@ -39,39 +42,29 @@
 #![deny(missing_docs)]
 
 mod atomic;
-mod batches;
 mod concat;
 mod digest;
 mod error;
-mod parts;
-mod piece;
+mod footer;
+mod read;
 mod runs;
-mod shards;
 mod sobol;
 mod summary;
-mod sweep_error;
 mod table;
-#[cfg(test)]
-mod testutil;
+#[cfg(any(test, feature = "testutil"))]
+pub mod testutil;
 
-pub use batches::for_each_batch;
-pub use concat::{concat_pieces, row_group_rows};
+pub use atomic::{create_dir_durably, sync_dir};
+pub use concat::{concat_runs, row_group_rows};
 pub use digest::data_digest;
 pub use error::OutputError;
-pub use parts::{PART_WORK_S, PartsDir, PartsWriter, Scan, part_ranges, part_runs};
-pub use piece::{
-    END_RUN_KEY, FIRST_RUN_KEY, Piece, PieceProblem, PieceSpec, STATUS_COUNTS_KEY, STUDY_HASH_KEY,
-    check_piece, format_status_counts, parse_status_counts, range_metadata,
-};
-pub use runs::{ROW_GROUP_ROWS, RunsLayout, RunsWriter, ZSTD_LEVEL};
-pub use shards::{
-    MANIFEST_FILE, Manifest, SHARD_KEY, SHARDS_DIR, Shard, ShardParseError, format_index_list,
-};
-pub use sobol::{SOBOL_FILE, SobolLayout, write_sobol};
+pub use footer::{RowsProblem, RunsFooter};
+pub use read::{for_each_batch, read_columns};
+pub use runs::{ClosedRuns, ROW_GROUP_ROWS, RunsLayout, RunsWriter, ZSTD_LEVEL};
+pub use sobol::{SOBOL_FILE, write_sobol};
 pub use splash_stats::Bootstrap;
 pub use summary::{SummaryOptions, write_summary};
-pub use sweep_error::SweepError;
-pub use table::{Column, read_columns, write_table};
+pub use table::{Column, write_table};
 
 use std::fs::File;
 use std::path::Path;
@@ -102,12 +95,40 @@ pub fn read_metadata(path: &Path) -> Result<Vec<(String, String)>, OutputError> 
     // The footer only: no column data is read.
     let reader = SerializedFileReader::new(file).map_err(|e| OutputError::parquet(path, e))?;
     let kv = reader.metadata().file_metadata().key_value_metadata();
-    Ok(kv
-        .into_iter()
-        .flatten()
-        .filter(|kv| kv.key != ARROW_SCHEMA_KEY)
+    Ok(pairs(kv.into_iter().flatten()))
+}
+
+/// Parquet's key-value metadata as pairs, in file order, without `ARROW:schema`, a key
+/// without a value as an empty string.
+fn pairs<'a>(
+    kv: impl Iterator<Item = &'a parquet::file::metadata::KeyValue>,
+) -> Vec<(String, String)> {
+    kv.filter(|kv| kv.key != ARROW_SCHEMA_KEY)
         .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
-        .collect())
+        .collect()
+}
+
+/// The metadata of a table derived from a runs table (the summary, the Sobol indices): the
+/// caller's `metadata` (the runs' provenance), then `splash.<table>.source` (the runs file's
+/// name) and the table's notes on its methods, each as `splash.<table>.<key>`, then the units
+/// note.
+fn derived_metadata(
+    mut metadata: Vec<(String, String)>,
+    table: &str,
+    runs: &Path,
+    notes: impl IntoIterator<Item = (&'static str, String)>,
+) -> Vec<(String, String)> {
+    let source = runs.file_name().map_or_else(
+        || runs.display().to_string(),
+        |f| f.to_string_lossy().into_owned(),
+    );
+    metadata.push((format!("splash.{table}.source"), source));
+    metadata.extend(
+        notes
+            .into_iter()
+            .map(|(key, note)| (format!("splash.{table}.{key}"), note)),
+    );
+    with_units_note(metadata)
 }
 
 /// The caller's pairs plus the units note (unless the caller already gave one).

@@ -96,6 +96,8 @@ pub struct RunsWriter {
     writer: Option<ArrowWriter<File>>,
     schema: SchemaRef,
     layout: RunsLayout,
+    /// The key-value metadata the file gets, in order (see [`RunsWriter::metadata`]).
+    metadata: Vec<(String, String)>,
     /// A write failed part-way; the row groups on disk may be missing rows.
     poisoned: bool,
     /// The partial file has been renamed to its final name.
@@ -152,6 +154,7 @@ impl RunsWriter {
             writer: Some(writer),
             schema,
             layout,
+            metadata,
             poisoned: false,
             committed: false,
         })
@@ -171,7 +174,15 @@ impl RunsWriter {
                 key.to_string(),
                 value.to_string(),
             ));
+            self.metadata.push((key.to_string(), value.to_string()));
         }
+    }
+
+    /// The file's key-value metadata as a reader will find it (without arrow's
+    /// `ARROW:schema`): the caller's pairs, the units note unless the caller gave one, and
+    /// what was appended since.
+    pub fn metadata(&self) -> &[(String, String)] {
+        &self.metadata
     }
 
     /// Flush, close, fsync, then atomically rename to `<dir>/runs.parquet` (or the name given
@@ -183,7 +194,7 @@ impl RunsWriter {
     /// Writes the last row group and the footer, without the fsync and rename of `finish`:
     /// the returned [`ClosedRuns`] does those when committed, possibly on another thread, so
     /// that a parts writer does not wait for the disk before encoding the next part.
-    pub(crate) fn close(mut self) -> Result<ClosedRuns, OutputError> {
+    pub fn close(mut self) -> Result<ClosedRuns, OutputError> {
         if self.poisoned {
             return Err(OutputError::Poisoned {
                 path: self.file.partial.clone(),
@@ -206,6 +217,7 @@ impl RunsWriter {
                 target: self.file.target.clone(),
             },
             writer: Some(writer),
+            metadata: std::mem::take(&mut self.metadata),
         })
     }
 
@@ -362,13 +374,19 @@ impl RowSink for RunsWriter {
 /// A runs table whose footer is written, waiting to be fsynced and renamed into place.
 /// Dropped without [`commit`](ClosedRuns::commit), it deletes the file.
 #[derive(Debug)]
-pub(crate) struct ClosedRuns {
+pub struct ClosedRuns {
     file: PartialFile,
     /// The finished writer, holding the open file; `None` once committed.
     writer: Option<ArrowWriter<File>>,
+    metadata: Vec<(String, String)>,
 }
 
 impl ClosedRuns {
+    /// The file's key-value metadata, as [`RunsWriter::metadata`] gave it.
+    pub fn metadata(&self) -> &[(String, String)] {
+        &self.metadata
+    }
+
     /// fsync, rename to the final name, fsync the directory; returns the final path.
     pub fn commit(mut self) -> Result<PathBuf, OutputError> {
         let writer = self.writer.take().expect("present until commit");

@@ -1,8 +1,8 @@
 //! `sobol.parquet`: first-order and total Sobol indices of every model output with respect to
 //! each input of a pick–freeze (Saltelli) design, with bootstrap confidence intervals.
 //!
-//! The design's structure comes in as plain data, a [`SobolLayout`]: N base rows and the d
-//! input columns in the order of the design's blocks. Point p of the study is base row
+//! The design's structure comes in as the study gives it, a [`SaltelliLayout`]: N base rows
+//! and the d input columns in the order of the design's blocks. Point p of the study is base row
 //! j = p / (d + 2) and block b = p % (d + 2): b = 0 is A_j, b = 1 is B_j, and b = 2 + k is
 //! A_j with input k taken from B_j. The rows of runs.parquet are matched by their `point_id`
 //! and `model` columns, so the file's row order does not matter. Before any index is computed,
@@ -22,31 +22,14 @@
 
 use std::path::{Path, PathBuf};
 
-use splash_core::Output;
+use splash_core::{Output, SaltelliLayout};
 use splash_stats::{Bootstrap, PickFreeze, StatsError, sobol_indices};
 
-use crate::summary::{NOT_OK, RunsColumns, Statuses};
+use crate::read::{Columns, NOT_OK, Statuses};
 use crate::{Column, OutputError};
 
 /// File name of the Sobol table.
 pub const SOBOL_FILE: &str = "sobol.parquet";
-
-/// Where the runs of a pick–freeze design sit among the study's point indices.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SobolLayout {
-    /// Base rows N of the design: the study has N (d + 2) points.
-    pub base: u64,
-    /// The runs.parquet input columns (e.g. `velocity_m_s`, `x1`), d of them, in the order
-    /// of the design's blocks: block 2 + k varies `inputs[k]`.
-    pub inputs: Vec<String>,
-}
-
-impl SobolLayout {
-    /// Runs per base row, d + 2.
-    fn width(&self) -> u64 {
-        self.inputs.len() as u64 + 2
-    }
-}
 
 /// Reads `runs` (a finished runs.parquet of a pick–freeze design laid out as `layout`) and
 /// writes the Sobol table to `out` (temp name + rename). Returns `out`.
@@ -71,25 +54,25 @@ impl SobolLayout {
 /// that contradict the layout, or an invalid bootstrap setting.
 pub fn write_sobol(
     runs: &Path,
-    layout: &SobolLayout,
+    layout: &SaltelliLayout,
     out: &Path,
     bootstrap: &Bootstrap,
     metadata: Vec<(String, String)>,
 ) -> Result<PathBuf, OutputError> {
     check_settings(out, layout, bootstrap)?;
-    let d = layout.inputs.len();
+    let d = layout.columns.len();
     let n_points = layout
         .base
-        .checked_mul(layout.width())
+        .checked_mul(layout.stride())
         .and_then(|n| usize::try_from(n).ok())
         .ok_or_else(|| {
             OutputError::schema(out, "point_id", "the Sobol layout has too many points")
         })?;
-    let table = RunsColumns::open(runs)?;
+    let table = Columns::open(runs)?;
     let Statuses { models, codes, .. } = table.models_and_statuses()?;
     let n_runs = codes.len();
     let points = point_ids(&table, runs, &codes, models.len(), n_points)?;
-    for (i, name) in layout.inputs.iter().enumerate() {
+    for (i, name) in layout.columns.iter().enumerate() {
         check_input(&table, runs, layout, i, name, &points, n_points)?;
     }
 
@@ -118,7 +101,7 @@ pub fn write_sobol(
             let filled = std::mem::take(&mut values[m]);
             let sample = PickFreeze::from_rows(d, filled).map_err(|e| stats_error(out, e))?;
             match sobol_indices(&sample, bootstrap) {
-                Ok(r) => rows.push(model, output, &layout.inputs, &r),
+                Ok(r) => rows.push(model, output, &layout.columns, &r),
                 Err(e @ (StatsError::TooFewRows { .. } | StatsError::ZeroVariance { .. })) => {
                     skipped.push(format!("{model}/{output}: {e}"));
                 }
@@ -128,64 +111,60 @@ pub fn write_sobol(
     }
     drop((codes, points, values));
 
-    let mut metadata = metadata;
-    let source = runs.file_name().map_or_else(
-        || runs.display().to_string(),
-        |f| f.to_string_lossy().into_owned(),
-    );
-    metadata.push(("splash.sobol.source".into(), source));
-    metadata.push((
-        "splash.sobol.layout".into(),
-        format!(
-            "base N = {}, inputs = [{}]; point p = j (d + 2) + b: b = 0 A_j, b = 1 B_j, \
-             b = 2 + k A_j with input k from B_j",
-            layout.base,
-            layout.inputs.join(", ")
+    let mut notes = vec![
+        (
+            "layout",
+            format!(
+                "base N = {}, inputs = [{}]; point p = j (d + 2) + b: b = 0 A_j, b = 1 B_j, \
+                 b = 2 + k A_j with input k from B_j",
+                layout.base,
+                layout.columns.join(", ")
+            ),
         ),
-    ));
-    metadata.push((
-        "splash.sobol.estimators".into(),
-        "s1 = mean(f_B' (f_ABk - f_A)) / V (Saltelli 2010, f_B' = f_B centred on the pooled \
-         mean); st = mean((f_A - f_ABk)^2) / 2 / V (Jansen 1999); V = variance of pooled f_A, \
-         f_B (divisor 2N); base rows with any failed or null run dropped"
-            .into(),
-    ));
-    metadata.push((
-        "splash.sobol.bootstrap".into(),
-        format!(
-            "{} resamples of the base rows with replacement, {} % percentile intervals, \
-             ChaCha8 keyed by seed {} (stream = resample index)",
-            bootstrap.resamples,
-            bootstrap.level * 100.0,
-            bootstrap.seed
+        (
+            "estimators",
+            "s1 = mean(f_B' (f_ABk - f_A)) / V (Saltelli 2010, f_B' = f_B centred on the pooled \
+             mean); st = mean((f_A - f_ABk)^2) / 2 / V (Jansen 1999); V = variance of pooled \
+             f_A, f_B (divisor 2N); base rows with any failed or null run dropped"
+                .into(),
         ),
-    ));
+        (
+            "bootstrap",
+            format!(
+                "{} resamples of the base rows with replacement, {} % percentile intervals, \
+                 ChaCha8 keyed by seed {} (stream = resample index)",
+                bootstrap.resamples,
+                bootstrap.level * 100.0,
+                bootstrap.seed
+            ),
+        ),
+    ];
     if !skipped.is_empty() {
-        metadata.push(("splash.sobol.skipped".into(), skipped.join("; ")));
+        notes.push(("skipped", skipped.join("; ")));
     }
     let (dir, name) = split(out)?;
     crate::write_table(
         dir,
         name,
         &rows.columns(),
-        &crate::with_units_note(metadata),
+        &crate::derived_metadata(metadata, "sobol", runs, notes),
     )
 }
 
 /// The layout and bootstrap settings, checked before any file is read.
 fn check_settings(
     out: &Path,
-    layout: &SobolLayout,
+    layout: &SaltelliLayout,
     bootstrap: &Bootstrap,
 ) -> Result<(), OutputError> {
-    let problem = if layout.inputs.is_empty() {
+    let problem = if layout.columns.is_empty() {
         Some("the Sobol layout lists no inputs".to_string())
     } else if layout.base == 0 {
         Some("the Sobol layout has no base rows".to_string())
     } else if let Some(k) =
-        (1..layout.inputs.len()).find(|&k| layout.inputs[..k].contains(&layout.inputs[k]))
+        (1..layout.columns.len()).find(|&k| layout.columns[..k].contains(&layout.columns[k]))
     {
-        Some(format!("input `{}` is listed twice", layout.inputs[k]))
+        Some(format!("input `{}` is listed twice", layout.columns[k]))
     } else if bootstrap.resamples == 0 || !(bootstrap.level > 0.0 && bootstrap.level < 1.0) {
         Some(format!(
             "bootstrap needs resamples >= 1 and a level in (0, 1), got {} and {}",
@@ -225,7 +204,7 @@ fn split(out: &Path) -> Result<(&Path, &str), OutputError> {
 /// Every run's point id, checked to lie in the layout and, among ok runs, to be unique per
 /// model.
 fn point_ids(
-    table: &RunsColumns,
+    table: &Columns,
     runs: &Path,
     codes: &[u16],
     n_models: usize,
@@ -263,14 +242,14 @@ fn point_ids(
     Ok(points)
 }
 
-/// Checks input column `layout.inputs[i]` against the pick–freeze structure: in every base row
+/// Checks input column `layout.columns[i]` against the pick–freeze structure: in every base row
 /// j whose points are present, block 2 + k carries B_j's value when k = i and A_j's otherwise.
 /// Values are compared exactly (the design computes them by one function of one uniform), a
 /// null only matching a null.
 fn check_input(
-    table: &RunsColumns,
+    table: &Columns,
     runs: &Path,
-    layout: &SobolLayout,
+    layout: &SaltelliLayout,
     i: usize,
     name: &str,
     points: &[u64],
@@ -294,10 +273,10 @@ fn check_input(
         present[p] = true;
         Ok(())
     })?;
-    let w = layout.width() as usize;
+    let w = layout.stride() as usize;
     for j in 0..layout.base as usize {
         let (a, b) = (j * w, j * w + 1);
-        for k in 0..layout.inputs.len() {
+        for k in 0..layout.columns.len() {
             let (p, from) = (j * w + 2 + k, if k == i { b } else { a });
             if present[p] && present[from] && !same(x[p], x[from]) {
                 let (block, src) = if k == i { ("B", b) } else { ("A", a) };
@@ -308,7 +287,7 @@ fn check_input(
                         "point {p} (base row {j}, the block that varies `{}`) has {} where \
                          the Sobol layout implies {} (from {block}_{j}, point {src}): the layout's \
                          base or input order does not match the design",
-                        layout.inputs[k], x[p], x[from]
+                        layout.columns[k], x[p], x[from]
                     ),
                 ));
             }
@@ -331,17 +310,11 @@ struct SobolRows {
 }
 
 impl SobolRows {
-    fn push(
-        &mut self,
-        model: &str,
-        output: &str,
-        inputs: &[String],
-        r: &splash_stats::SobolResult,
-    ) {
+    fn push(&mut self, model: &str, output: &str, inputs: &[&str], r: &splash_stats::SobolResult) {
         for (input, ix) in inputs.iter().zip(&r.indices) {
             self.model.push(Some(model.to_string()));
             self.output.push(Some(output.to_string()));
-            self.input.push(Some(input.clone()));
+            self.input.push(Some(input.to_string()));
             for (col, v) in self.s1.iter_mut().zip([ix.s1, ix.s1_lo, ix.s1_hi]) {
                 col.push(Some(v));
             }
@@ -454,10 +427,10 @@ mod tests {
         w.finish().unwrap()
     }
 
-    fn layout(base: usize) -> SobolLayout {
-        SobolLayout {
+    fn layout(base: usize) -> SaltelliLayout {
+        SaltelliLayout {
             base: base as u64,
-            inputs: vec!["x1".into(), "x2".into(), "x3".into()],
+            columns: vec!["x1".into(), "x2".into(), "x3".into()],
         }
     }
 
@@ -576,13 +549,13 @@ mod tests {
         let runs = write_runs(dir.path(), &rows(n, &[]));
         let out = dir.path().join(SOBOL_FILE);
         let boot = Bootstrap::default();
-        let err = |l: &SobolLayout, b: &Bootstrap| {
+        let err = |l: &SaltelliLayout, b: &Bootstrap| {
             write_sobol(&runs, l, &out, b, vec![])
                 .unwrap_err()
                 .to_string()
         };
-        let swapped = SobolLayout {
-            inputs: vec!["x2".into(), "x1".into(), "x3".into()],
+        let swapped = SaltelliLayout {
+            columns: vec!["x2".into(), "x1".into(), "x3".into()],
             ..layout(n)
         };
         let e = err(&swapped, &boot);
@@ -593,19 +566,19 @@ mod tests {
         let e = err(&layout(n - 1), &boot);
         assert!(e.contains("point_id") && e.contains("beyond"), "{e}");
         // Two inputs over the same 5 n points: 4 per base row, so 50 base rows, misaligned.
-        let two = SobolLayout {
+        let two = SaltelliLayout {
             base: (n * 5 / 4) as u64,
-            inputs: vec!["x1".into(), "x2".into()],
+            columns: vec!["x1".into(), "x2".into()],
         };
         let e = err(&two, &boot);
         assert!(e.contains("does not match the design"), "{e}");
-        let missing = SobolLayout {
-            inputs: vec!["x1".into(), "x2".into(), "velocity_in_s".into()],
+        let missing = SaltelliLayout {
+            columns: vec!["x1".into(), "x2".into(), "velocity_in_s".into()],
             ..layout(n)
         };
         assert!(err(&missing, &boot).contains("velocity_in_s"));
-        let twice = SobolLayout {
-            inputs: vec!["x1".into(), "x1".into(), "x3".into()],
+        let twice = SaltelliLayout {
+            columns: vec!["x1".into(), "x1".into(), "x3".into()],
             ..layout(n)
         };
         assert!(err(&twice, &boot).contains("listed twice"));

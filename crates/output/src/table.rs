@@ -1,17 +1,13 @@
-//! Small whole tables (summary, envelope, scaling): a list of named columns written in one
-//! batch through the partial-file-and-rename path, and columns read back by name (for
-//! `splash plot` and the envelope), so each caller states its data, not arrow plumbing.
+//! Small whole tables (summary, sobol, envelope, scaling): a list of named columns written in one
+//! batch through the partial-file-and-rename path, so each caller states its data, not arrow
+//! plumbing. The same [`Column`]s come back from [`read_columns`](crate::read_columns).
 
-use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use arrow_array::cast::AsArray;
-use arrow_array::types::{Float64Type, UInt64Type};
-use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use parquet::arrow::{ArrowWriter, ProjectionMask};
+use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, ZstdLevel};
 use parquet::file::properties::WriterProperties;
 
@@ -65,6 +61,17 @@ impl Column {
                 .iter()
                 .map(|x| x.clone().unwrap_or_else(|| "null".into()))
                 .collect(),
+        }
+    }
+
+    /// Appends the values of `more`, a column of the same type (a later batch of the same
+    /// column).
+    pub(crate) fn append(&mut self, more: Column) {
+        match (self, more) {
+            (Column::F64(v), Column::F64(m)) => v.extend(m),
+            (Column::U64(v), Column::U64(m)) => v.extend(m),
+            (Column::Text(v), Column::Text(m)) => v.extend(m),
+            _ => unreachable!("batches of one column have one type"),
         }
     }
 
@@ -164,86 +171,10 @@ pub fn write_table(
     write_batch(dir, name, batch, metadata)
 }
 
-/// Open a Parquet file for reading and find the named columns' indices; an unknown name is
-/// an error listing the columns the file has.
-pub(crate) fn open_columns(
-    path: &Path,
-    names: &[&str],
-) -> Result<(ParquetRecordBatchReaderBuilder<File>, Vec<usize>), OutputError> {
-    let file = File::open(path).map_err(|e| OutputError::io(path, "cannot open", e))?;
-    let builder = ParquetRecordBatchReaderBuilder::try_new(file)
-        .map_err(|e| OutputError::parquet(path, e))?;
-    let schema = builder.schema().clone();
-    let mut indices = Vec::with_capacity(names.len());
-    for name in names {
-        match schema.index_of(name) {
-            Ok(i) => indices.push(i),
-            Err(_) => {
-                let have: Vec<&str> = schema.fields().iter().map(|f| f.name().as_str()).collect();
-                return Err(OutputError::schema(
-                    path,
-                    name,
-                    format!("no such column (the file has: {})", have.join(", ")),
-                ));
-            }
-        }
-    }
-    Ok((builder, indices))
-}
-
-/// Read the named columns of a Parquet file (any row count, in file order). An unknown name
-/// is an error listing the columns the file has.
-pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Column>, OutputError> {
-    let (builder, indices) = open_columns(path, names)?;
-    let schema = builder.schema().clone();
-    let mut sorted = indices.clone();
-    sorted.sort_unstable();
-    sorted.dedup();
-    let mask = ProjectionMask::roots(builder.parquet_schema(), sorted.iter().copied());
-    let reader = builder
-        .with_projection(mask)
-        .build()
-        .map_err(|e| OutputError::parquet(path, e))?;
-    let mut out: Vec<Column> = names
-        .iter()
-        .map(
-            |n| match schema.field_with_name(n).map(|f| f.data_type().clone()) {
-                Ok(DataType::UInt64) => Column::U64(vec![]),
-                Ok(DataType::Utf8) => Column::Text(vec![]),
-                _ => Column::F64(vec![]),
-            },
-        )
-        .collect();
-    for batch in reader {
-        let batch = batch.map_err(|e| OutputError::arrow(path, e))?;
-        for (k, name) in names.iter().enumerate() {
-            let col = batch.column_by_name(name).expect("projected column");
-            match (&mut out[k], col.data_type()) {
-                (Column::F64(v), DataType::Float64) => {
-                    v.extend(col.as_primitive::<Float64Type>().iter())
-                }
-                (Column::U64(v), DataType::UInt64) => {
-                    v.extend(col.as_primitive::<UInt64Type>().values().iter())
-                }
-                (Column::Text(v), DataType::Utf8) => {
-                    v.extend(col.as_string::<i32>().iter().map(|s| s.map(str::to_string)))
-                }
-                (_, other) => {
-                    return Err(OutputError::schema(
-                        path,
-                        name,
-                        format!("type {other} is not read here"),
-                    ));
-                }
-            }
-        }
-    }
-    Ok(out)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::read_columns;
     use crate::testutil::TempDir;
 
     #[test]

@@ -1,9 +1,11 @@
 //! Shared test fixtures: a self-deleting temporary directory and rows of a realistic shape.
+//! Compiled for this crate's tests, and for other crates' (splash-sweep's) with the
+//! `testutil` feature, which only dev-dependencies should turn on.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use splash_core::{Body, Case, Input, InputValues, Record, Row, Status};
+use splash_core::{Body, Case, Input, InputValues, Output, Record, Row, Status};
 
 use crate::RunsLayout;
 
@@ -12,6 +14,7 @@ use crate::RunsLayout;
 pub struct TempDir(PathBuf);
 
 impl TempDir {
+    /// A fresh directory whose name contains `tag`.
     pub fn new(tag: &str) -> TempDir {
         static COUNTER: AtomicU64 = AtomicU64::new(0);
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
@@ -22,6 +25,7 @@ impl TempDir {
         TempDir(path)
     }
 
+    /// The directory.
     pub fn path(&self) -> &Path {
         &self.0
     }
@@ -93,28 +97,15 @@ pub fn sample_rows(n: usize) -> Vec<Row> {
                     ..Record::default()
                 }
             } else {
-                let v: Vec<Option<f64>> = (0..17)
-                    .map(|k| Some(u(k) * 10f64.powi(k as i32 % 6)))
-                    .collect();
-                Record {
-                    peak_g: v[0],
-                    first_peak_g: v[1],
-                    t_peak_s: v[2],
-                    peak_force_n: v[3],
-                    peak_pressure_pa: v[4],
-                    pressure_at_peak_pa: v[5],
-                    p_cr_pa: v[6],
-                    buckling_margin: v[7],
-                    max_deflection_m: v[8],
-                    deflection_margin: v[9],
-                    f_coupled_hz: v[10],
-                    f_late_hz: v[11],
-                    f_dry_hz: None,
-                    f_shift_pct: None,
-                    peak_shell_g: v[14],
-                    shock_pressure_pa: v[15],
-                    shock_duration_s: v[16],
+                // Every output a shell-like model fills (all but the dry-shell frequency and
+                // its shift), from the same draws whatever outputs the table gains.
+                let mut record = Record::default();
+                for (k, &output) in Output::ALL.iter().enumerate() {
+                    if !matches!(output, Output::FDry | Output::FShift) {
+                        record[output] = Some(u(k as u64) * 10f64.powi(k as i32 % 6));
+                    }
                 }
+                record
             };
             Row {
                 run_id,

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use splash_core::{Case, ColumnKind, Input, Model};
+use splash_core::{Case, ColumnKind, Input, Model, Provenance};
 use splash_models::{ModelInfo, Settings};
 
 use crate::design::Design;
@@ -269,60 +269,49 @@ impl Study {
         }
     }
 
-    /// Provenance for the Parquet key-value metadata: `splash.study_toml` (the file text
-    /// verbatim), `splash.study_name`, `splash.seed`, `splash.design_kind`, `splash.n_points`,
-    /// `splash.models` (comma list), `splash.varied` (the varied input columns, comma list),
-    /// `splash.defaults` (every default applied, `; `-separated, or `none`), and where they
-    /// apply `splash.g_limit`, `splash.list_file`, `splash.samples` (`design.samples` as the
-    /// design was built, which differs from the file's after `with_samples`),
-    /// `splash.saltelli_base` and `splash.saltelli_columns` (the layout of a saltelli design),
-    /// `splash.notes` (`; `-separated) and `splash.rng` (how the random design's uniforms are
-    /// addressed, so a point can be recomputed elsewhere).
+    /// The study file's text, verbatim (what `splash.study_toml` records).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// A list design's CSV file, as resolved against the study's directory.
+    pub fn list_file(&self) -> Option<&Path> {
+        self.list_file.as_deref()
+    }
+
+    /// What every table of the study records of it (see [`Provenance`] for the keys).
+    pub fn provenance(&self) -> Provenance {
+        Provenance {
+            study_toml: self.text.clone(),
+            study_name: self.name.clone(),
+            seed: self.seed,
+            design_kind: self.design_kind().to_owned(),
+            n_points: self.n_points(),
+            models: self.models.names.clone(),
+            varied: self.varied.clone(),
+            defaults: self.defaults.clone(),
+            g_limit: self.g_limit,
+            list_file: self.list_file.clone(),
+            samples: self.samples(),
+            saltelli: self.saltelli(),
+            notes: self.notes.clone(),
+            rng: self.design.rng_description(),
+        }
+    }
+
+    /// The provenance as key-value metadata: `self.provenance().key_values()`.
     pub fn metadata(&self) -> Vec<(String, String)> {
-        let mut meta = vec![
-            ("splash.study_toml", self.text.clone()),
-            ("splash.study_name", self.name.clone()),
-            ("splash.seed", self.seed.to_string()),
-            ("splash.design_kind", self.design_kind().to_owned()),
-            ("splash.n_points", self.n_points().to_string()),
-            ("splash.models", self.models.names.join(",")),
-            (
-                "splash.varied",
-                self.varied
-                    .iter()
-                    .map(|i| i.column())
-                    .collect::<Vec<_>>()
-                    .join(","),
-            ),
-            (
-                "splash.defaults",
-                if self.defaults.is_empty() {
-                    "none".to_owned()
-                } else {
-                    self.defaults.join("; ")
-                },
-            ),
-        ];
-        if let Some(g) = self.g_limit {
-            meta.push(("splash.g_limit", g.to_string()));
-        }
-        if let Some(file) = &self.list_file {
-            meta.push(("splash.list_file", file.display().to_string()));
-        }
-        if let Some(samples) = self.samples() {
-            meta.push(("splash.samples", samples.to_string()));
-        }
-        if let Some(layout) = self.saltelli() {
-            meta.push(("splash.saltelli_base", layout.base.to_string()));
-            meta.push(("splash.saltelli_columns", layout.columns.join(",")));
-        }
-        if !self.notes.is_empty() {
-            meta.push(("splash.notes", self.notes.join("; ")));
-        }
-        if let Some(rng) = self.design.rng_description() {
-            meta.push(("splash.rng", rng));
-        }
-        meta.into_iter().map(|(k, v)| (k.to_owned(), v)).collect()
+        self.provenance().key_values()
+    }
+
+    /// The study hash ([`Provenance::study_hash`]) of the study file's text and, for a list
+    /// design, of its CSV file's bytes, read again now. An error if the CSV cannot be read.
+    pub fn hash(&self) -> Result<String, StudyError> {
+        let csv = match &self.list_file {
+            Some(path) => Some(std::fs::read(path).map_err(|e| StudyError::read(path, e))?),
+            None => None,
+        };
+        Ok(Provenance::study_hash(&self.text, csv.as_deref()))
     }
 }
 

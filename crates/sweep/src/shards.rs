@@ -17,6 +17,8 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
+use splash_output::sync_dir;
+
 use crate::SweepError;
 
 /// Directory of the shard files, inside `<out>/<name>/`.
@@ -77,7 +79,7 @@ impl Shard {
     /// The design points of this shard in a study of `n_points` points.
     ///
     /// ```
-    /// use splash_output::Shard;
+    /// use splash_sweep::Shard;
     /// let s = |k| Shard { index: k, count: 3 }.points(10);
     /// assert_eq!((s(1), s(2), s(3)), (0..3, 3..6, 6..10));
     /// ```
@@ -107,7 +109,7 @@ impl Shard {
 /// (`1,3,7-9`), ready for `sbatch --array=<list>`.
 ///
 /// ```
-/// assert_eq!(splash_output::format_index_list(&[9, 3, 7, 8, 1, 2, 5]), "1-3,5,7-9");
+/// assert_eq!(splash_sweep::format_index_list(&[9, 3, 7, 8, 1, 2, 5]), "1-3,5,7-9");
 /// ```
 pub fn format_index_list(indices: &[u64]) -> String {
     let mut v = indices.to_vec();
@@ -273,7 +275,7 @@ impl Manifest {
                     .map_err(|e| SweepError::io(path, "cannot create", e))?,
                 Err(_) => {}
             }
-            crate::atomic::sync_dir(path).map_err(SweepError::from)
+            sync_dir(path).map_err(SweepError::from)
         })();
         let _ = std::fs::remove_file(&tmp);
         result
@@ -307,7 +309,7 @@ impl Manifest {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testutil::TempDir;
+    use splash_output::testutil::TempDir;
 
     #[test]
     fn shard_values_parse_and_errors_show_the_form() {

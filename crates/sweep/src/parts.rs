@@ -9,7 +9,7 @@
 //! temporary and unusable ones, and computes only the missing parts.
 //!
 //! Parts are fixed ranges of run_id: multiples of [`part_runs`] (a power-of-two fraction of
-//! [`ROW_GROUP_ROWS`](crate::ROW_GROUP_ROWS)), clipped to the run's range. So a part is never
+//! [`ROW_GROUP_ROWS`]), clipped to the run's range. So a part is never
 //! cut by how far an earlier session got, a resumed run knows every part's range before it
 //! looks, and for cheap models a part is exactly one row group of the final table, which the
 //! join copies without decoding.
@@ -23,13 +23,13 @@ use std::thread::JoinHandle;
 
 use splash_core::{Row, RowSink, Tally};
 
-use crate::atomic::create_dir_durably;
+use splash_output::{ClosedRuns, ROW_GROUP_ROWS, RunsLayout, RunsWriter, create_dir_durably};
+
+use crate::SweepError;
 use crate::piece::{
     Piece, PieceProblem, PieceSpec, STATUS_COUNTS_KEY, check_piece, format_status_counts,
     range_metadata,
 };
-use crate::runs::ClosedRuns;
-use crate::{ROW_GROUP_ROWS, RunsLayout, RunsWriter, SweepError};
 
 /// Work in one part, in single-core seconds by the models' cost hints.
 ///
@@ -47,7 +47,8 @@ const LOCK_FILE: &str = "lock";
 /// the final table's row groups exactly.
 ///
 /// ```
-/// use splash_output::{ROW_GROUP_ROWS, part_runs};
+/// use splash_output::ROW_GROUP_ROWS;
+/// use splash_sweep::part_runs;
 /// assert_eq!(part_runs(1e-6), ROW_GROUP_ROWS as u64); // rigid models: a row group a part
 /// assert_eq!(part_runs(1.5), 4); // SPH: 6 s of work a part
 /// assert_eq!(part_runs(100.0), 1);
@@ -63,7 +64,7 @@ pub fn part_runs(mean_cost_s: f64) -> u64 {
 /// The parts of `runs`: the multiples of `part_runs` clipped to the range, in order.
 ///
 /// ```
-/// assert_eq!(splash_output::part_ranges(4, 6..15), vec![6..8, 8..12, 12..15]);
+/// assert_eq!(splash_sweep::part_ranges(4, 6..15), vec![6..8, 8..12, 12..15]);
 /// ```
 pub fn part_ranges(part_runs: u64, runs: Range<u64>) -> Vec<Range<u64>> {
     assert!(part_runs > 0);
@@ -433,19 +434,14 @@ impl RowSink for PartsWriter {
                     tally,
                     ..
                 } = self.current.take().expect("current part");
-                let counts = format_status_counts(&tally);
-                writer.append_metadata(STATUS_COUNTS_KEY, &counts);
+                writer.append_metadata(STATUS_COUNTS_KEY, &format_status_counts(&tally));
                 let closed = writer.close()?;
-                // As the file has it (what `check_piece` would read back).
-                let mut metadata = self.metadata.clone();
-                metadata.extend(range_metadata(&runs));
-                let mut metadata = crate::with_units_note(metadata);
-                metadata.push((STATUS_COUNTS_KEY.to_string(), counts));
                 let piece = Piece {
                     path: self.dir.join(part_name(self.part_runs, runs.start)),
                     runs,
                     tally,
-                    metadata,
+                    // As the file has it (what `check_piece` would read back).
+                    metadata: closed.metadata().to_vec(),
                 };
                 self.committer.send(closed, piece)?;
             }
@@ -459,7 +455,7 @@ impl RowSink for PartsWriter {
 mod tests {
     use super::*;
     use crate::piece::STUDY_HASH_KEY;
-    use crate::testutil::{TempDir, layout, sample_rows};
+    use splash_output::testutil::{TempDir, layout, sample_rows};
 
     /// What a scan checks parts against: study hash "h", the test layout, no extra keys.
     fn spec_of(layout: &RunsLayout) -> PieceSpec<'_> {

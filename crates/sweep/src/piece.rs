@@ -3,30 +3,20 @@
 //! tables whose key-value metadata says which study and which run_ids they hold; this module
 //! names those keys and checks a file against them before anything is built on it.
 //!
-//! The check reads the footer and the `run_id` column only, so it costs about a byte a row
-//! (delta-encoded ids) however wide the table is, and it is what proves a piece complete
-//! and free of duplicates: its run_ids are exactly `first, first + 1, …, end - 1`.
+//! The check reads the footer and the `run_id` column only ([`RunsFooter`]), so it costs
+//! about a byte a row (delta-encoded ids) however wide the table is, and it is what proves a
+//! piece complete and free of duplicates: its run_ids are exactly `first, first + 1, …,
+//! end - 1`.
 
-use std::collections::HashMap;
-use std::fs::File;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
-use arrow_array::cast::AsArray;
-use arrow_array::types::UInt64Type;
-use parquet::arrow::ProjectionMask;
-use parquet::arrow::arrow_reader::{
-    ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReaderBuilder,
-};
-use parquet::file::metadata::ParquetMetaDataReader;
 use splash_core::{Status, Tally};
+use splash_output::{RowsProblem, RunsFooter, RunsLayout};
 
-use crate::RunsLayout;
-use crate::runs::runs_schema;
-
-/// Metadata key: the hash of the study file (and of a list design's CSV) the rows come from.
-pub const STUDY_HASH_KEY: &str = "splash.study_hash";
+/// Metadata key: the hash of the study file (and of a list design's CSV) the rows come from
+/// (splash-core's, beside the hash it names).
+pub use splash_core::STUDY_HASH_KEY;
 /// Metadata key: the first run_id of a piece.
 pub const FIRST_RUN_KEY: &str = "splash.first_run_id";
 /// Metadata key: one past the last run_id of a piece (so the piece holds end - first runs).
@@ -158,108 +148,40 @@ pub enum PieceProblem {
 /// study hash, the range keys, `spec.keys`, the columns, the row count, the status counts,
 /// and every run_id in place. Returns what it found.
 pub fn check_piece(path: &Path, spec: &PieceSpec<'_>) -> Result<Piece, PieceProblem> {
-    let unreadable = |e: &dyn std::fmt::Display| PieceProblem::Unreadable(e.to_string());
-    let file = File::open(path).map_err(|e| unreadable(&e))?;
-    let meta = ParquetMetaDataReader::new()
-        .parse_and_finish(&file)
-        .map_err(|e| unreadable(&e))?;
-    let file_meta = meta.file_metadata();
-    let kv: HashMap<&str, &str> = file_meta
-        .key_value_metadata()
-        .into_iter()
-        .flatten()
-        .map(|kv| (kv.key.as_str(), kv.value.as_deref().unwrap_or("")))
-        .collect();
-    let key = |k: &str, expected: &str| -> Result<(), PieceProblem> {
-        match kv.get(k) {
-            Some(v) if *v == expected => Ok(()),
-            found => Err(PieceProblem::Key {
-                key: k.to_string(),
-                found: found.map(|v| v.to_string()),
-                expected: expected.to_string(),
-            }),
-        }
-    };
-    match kv.get(STUDY_HASH_KEY) {
-        Some(h) if *h == spec.study_hash => {}
-        Some(h) => {
-            return Err(PieceProblem::OtherStudy {
-                found: h.to_string(),
-                expected: spec.study_hash.to_string(),
-            });
-        }
-        None => key(STUDY_HASH_KEY, spec.study_hash)?,
-    }
-    // The caller's keys first: "this is shard 1/9's file" says more than its run range.
-    for (k, v) in spec.keys {
-        key(k, v)?;
-    }
-    key(FIRST_RUN_KEY, &spec.runs.start.to_string())?;
-    key(END_RUN_KEY, &spec.runs.end.to_string())?;
-
+    let footer = RunsFooter::read(path).map_err(PieceProblem::Unreadable)?;
+    check_keys(&footer, spec)?;
     let expected_rows = spec.runs.end - spec.runs.start;
-    let rows = file_meta.num_rows().max(0) as u64;
+    let rows = footer.num_rows();
     if rows != expected_rows {
         return Err(PieceProblem::Rows {
             found: rows,
             expected: expected_rows,
         });
     }
-    let counts = kv.get(STATUS_COUNTS_KEY).copied().unwrap_or("");
-    let tally = parse_status_counts(counts)
+    let counts = footer.get(STATUS_COUNTS_KEY);
+    let tally = parse_status_counts(counts.unwrap_or(""))
         .filter(|t| t.runs == rows)
         .ok_or_else(|| PieceProblem::Key {
             key: STATUS_COUNTS_KEY.to_string(),
-            found: kv.get(STATUS_COUNTS_KEY).map(|v| v.to_string()),
+            found: counts.map(|v| v.to_string()),
             expected: format!("counts of {rows} rows"),
         })?;
-
-    let arrow_meta =
-        ArrowReaderMetadata::try_new(Arc::new(meta.clone()), ArrowReaderOptions::new())
-            .map_err(|e| PieceProblem::Columns(e.to_string()))?;
-    let expected_schema = runs_schema(spec.layout);
-    if arrow_meta.schema().fields() != expected_schema.fields() {
-        let names = |s: &arrow_schema::Schema| {
-            s.fields()
-                .iter()
-                .map(|f| format!("{}:{}", f.name(), f.data_type()))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        return Err(PieceProblem::Columns(format!(
-            "found {}; expected {}",
-            names(arrow_meta.schema()),
-            names(&expected_schema)
-        )));
-    }
-    let mask = ProjectionMask::roots(arrow_meta.parquet_schema(), [0]);
-    let reader = ParquetRecordBatchReaderBuilder::new_with_metadata(file, arrow_meta)
-        .with_projection(mask)
-        .with_batch_size(1 << 16)
-        .build()
-        .map_err(|e| unreadable(&e))?;
-    let mut row = 0u64;
-    for batch in reader {
-        let batch = batch.map_err(|e| unreadable(&e))?;
-        for found in batch.column(0).as_primitive::<UInt64Type>().values() {
-            let expected = spec.runs.start + row;
-            if *found != expected {
-                return Err(PieceProblem::RunId {
-                    row,
-                    found: *found,
-                    expected,
-                });
-            }
-            row += 1;
-        }
-    }
-    let metadata = file_meta
-        .key_value_metadata()
-        .into_iter()
-        .flatten()
-        .filter(|kv| kv.key != crate::ARROW_SCHEMA_KEY)
-        .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
-        .collect();
+    let metadata = footer.metadata();
+    footer
+        .check_rows(spec.layout, spec.runs.start)
+        .map_err(|problem| match problem {
+            RowsProblem::Columns(why) => PieceProblem::Columns(why),
+            RowsProblem::Unreadable(why) => PieceProblem::Unreadable(why),
+            RowsProblem::RunId {
+                row,
+                found,
+                expected,
+            } => PieceProblem::RunId {
+                row,
+                found,
+                expected,
+            },
+        })?;
     Ok(Piece {
         path: path.to_path_buf(),
         runs: spec.runs.clone(),
@@ -268,12 +190,43 @@ pub fn check_piece(path: &Path, spec: &PieceSpec<'_>) -> Result<Piece, PieceProb
     })
 }
 
+/// The study hash first (a piece of another study is not merely wrong: it is someone's data),
+/// then the caller's keys ("this is shard 1/9's file" says more than its run range), then the
+/// range keys.
+fn check_keys(footer: &RunsFooter, spec: &PieceSpec<'_>) -> Result<(), PieceProblem> {
+    let key = |k: &str, expected: &str| -> Result<(), PieceProblem> {
+        match footer.get(k) {
+            Some(v) if v == expected => Ok(()),
+            found => Err(PieceProblem::Key {
+                key: k.to_string(),
+                found: found.map(|v| v.to_string()),
+                expected: expected.to_string(),
+            }),
+        }
+    };
+    match footer.get(STUDY_HASH_KEY) {
+        Some(h) if h == spec.study_hash => {}
+        Some(h) => {
+            return Err(PieceProblem::OtherStudy {
+                found: h.to_string(),
+                expected: spec.study_hash.to_string(),
+            });
+        }
+        None => key(STUDY_HASH_KEY, spec.study_hash)?,
+    }
+    for (k, v) in spec.keys {
+        key(k, v)?;
+    }
+    key(FIRST_RUN_KEY, &spec.runs.start.to_string())?;
+    key(END_RUN_KEY, &spec.runs.end.to_string())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::RunsWriter;
-    use crate::testutil::{TempDir, layout, sample_rows};
     use splash_core::RowSink;
+    use splash_output::RunsWriter;
+    use splash_output::testutil::{TempDir, layout, sample_rows};
 
     /// A piece of sample rows `runs`, with the given extra metadata.
     fn write_piece(dir: &Path, runs: Range<u64>, extra: &[(&str, &str)]) -> PathBuf {

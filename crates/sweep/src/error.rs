@@ -1,12 +1,15 @@
-//! The error type of the pieces of a sweep (parts, shards, their manifest and their
-//! concatenation): every variant names the file or directory it concerns and says what to do.
+//! The crate's one error type: what went wrong with the pieces of a sweep (parts, shards,
+//! their manifest and their join) or with running it. Every variant names the file or
+//! directory it concerns and says what to do.
 
 use std::path::PathBuf;
 
-use crate::OutputError;
+use splash_output::OutputError;
+use splash_runner::RunnerError;
+
 use crate::piece::PieceProblem;
 
-/// What went wrong keeping, checking or joining the pieces of a run.
+/// What went wrong keeping, checking or joining the pieces of a run, or running it.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
     /// Reading or writing a Parquet file failed.
@@ -79,16 +82,6 @@ pub enum SweepError {
         /// Parts left.
         missing: usize,
     },
-    /// Pieces to join do not follow each other (a gap or an overlap of run_ids).
-    #[error("{}: its run_ids start at {start}, but the previous piece ends at {previous_end}", path.display())]
-    NotContiguous {
-        /// The piece that does not follow.
-        path: PathBuf,
-        /// Its first run_id.
-        start: u64,
-        /// Where the previous one ended.
-        previous_end: u64,
-    },
     /// The shard manifest cannot be read or is malformed.
     #[error("{}: {problem}", path.display())]
     Manifest {
@@ -114,15 +107,37 @@ pub enum SweepError {
         /// This run's value.
         expected: String,
     },
+    /// The worker threads could not be started.
+    #[error("starting the worker threads")]
+    Pool(#[source] rayon::ThreadPoolBuildError),
+    /// The runs stopped: the parts writer failed (a run that fails is a row, never this).
+    #[error("running the study")]
+    Run(#[source] Box<RunnerError<SweepError>>),
+    /// The pieces, all there and checked, could not be joined into the table.
+    #[error("joining the {what} into {}", table.display())]
+    Join {
+        /// `parts` or `shards`.
+        what: &'static str,
+        /// The table being written.
+        table: PathBuf,
+        /// The cause.
+        #[source]
+        source: OutputError,
+    },
 }
 
 impl SweepError {
+    /// A file-system failure, as the output crate words it.
     pub(crate) fn io(
         path: impl Into<PathBuf>,
         what: impl Into<String>,
         source: std::io::Error,
     ) -> Self {
         // The file-system failure is the output crate's own, wrapped.
-        SweepError::Output(OutputError::io(&path.into(), what, source))
+        SweepError::Output(OutputError::Io {
+            path: path.into(),
+            what: what.into(),
+            source,
+        })
     }
 }

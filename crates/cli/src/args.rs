@@ -1,0 +1,173 @@
+//! The command line's flag table: every subcommand, its arguments and their help text, in one
+//! place that `splash --help` is drawn from.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+use splash_sweep::Shard;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "splash",
+    version,
+    about = "Batch engine for water-impact load studies"
+)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum Command {
+    /// Run a study: every design point through every model, into <out>/<name>/runs.parquet
+    /// and summary.parquet.
+    Run(RunArgs),
+    /// Join the shards under DIR/shards/ into DIR/runs.parquet and summary.parquet, after
+    /// checking every shard against the sweep's manifest; lists missing or unusable shards
+    /// (`missing shards: 3,7-9`, ready for `sbatch --array=`) and merges nothing if any.
+    Merge {
+        /// The study's output directory, <out>/<name>.
+        dir: PathBuf,
+    },
+    /// Parse and validate a study and print its design size; runs nothing.
+    Check {
+        /// The study file (TOML).
+        study: PathBuf,
+    },
+    /// For every combination of the inputs other than velocity, the largest contact velocity
+    /// in the study's velocity range whose peak_g stays under the limit: <out>/<name>/
+    /// envelope.parquet and envelope.png.
+    Envelope {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// The limit on peak_g, in g.
+        #[arg(long)]
+        limit_g: f64,
+        /// Output directory; results go to <out>/<study name>/.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// One run's time history (deceleration, velocity, deflection, pressure against time) as a
+    /// stacked PNG, by re-running design point POINT of the study.
+    History {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// The design point (0-based, as the point_id column).
+        #[arg(long)]
+        point: u64,
+        /// The model (default: the study's first).
+        #[arg(long)]
+        model: Option<String>,
+        /// Instants from contact to t_end.
+        #[arg(long, default_value_t = 2001)]
+        samples: usize,
+        /// Output directory; the figure goes to <out>/<name>/history-<point>-<model>.png.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// The PNG to write instead.
+        #[arg(long)]
+        png: Option<PathBuf>,
+    },
+    /// Fit a surrogate of one model's runs (sph) as a correction of a cheap one (rigid-vk),
+    /// for the sph-surrogate model.
+    Surrogate {
+        #[command(subcommand)]
+        action: SurrogateCommand,
+    },
+    /// Wall time, speed-up and parallel efficiency of a whole `splash run` per thread count:
+    /// <out>/<name>/scaling.parquet and scaling.png.
+    Scaling {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// Thread counts to measure, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "1,2")]
+        threads: Vec<usize>,
+        /// Runs per thread count; the fastest is kept.
+        #[arg(long, default_value_t = 3)]
+        repeat: usize,
+        /// Output directory; results go to <out>/<study name>/.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+    },
+    /// A PNG scatter plot of two columns of a Parquet table (ok runs only, where the table
+    /// has a status column).
+    Plot {
+        /// The table, e.g. results/<name>/runs.parquet.
+        table: PathBuf,
+        /// Column on the x axis.
+        #[arg(long)]
+        x: String,
+        /// Column on the y axis.
+        #[arg(long)]
+        y: String,
+        /// Column that colours the points (text: a colour per value; number: a colour scale).
+        #[arg(long)]
+        color: Option<String>,
+        /// The PNG to write.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum SurrogateCommand {
+    /// Fit the correction to a runs.parquet holding both models at the same points and write
+    /// the surrogate file a study names in [surrogate] file.
+    Fit {
+        /// The runs table, e.g. results/<name>/runs.parquet.
+        runs: PathBuf,
+        /// The model fitted to.
+        #[arg(long, default_value = "sph")]
+        model: String,
+        /// The cheap model corrected.
+        #[arg(long, default_value = "rigid-vk")]
+        base: String,
+        /// The study file, when the one stored in the runs cannot be re-read (a list design
+        /// whose list file is elsewhere).
+        #[arg(long)]
+        study: Option<PathBuf>,
+        /// The surrogate file to write (TOML).
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// `splash run`'s arguments.
+#[derive(clap::Args, Debug)]
+pub(crate) struct RunArgs {
+    /// The study file (TOML).
+    pub(crate) study: PathBuf,
+    /// Output directory; results go to <out>/<study name>/.
+    #[arg(long, default_value = "results")]
+    pub(crate) out: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub(crate) threads: Option<usize>,
+    /// Run only shard K of N (1 <= K <= N): a contiguous 1/N of the design points, into
+    /// <out>/<name>/shards/shard-KKKKK-of-NNNNN.parquet; `splash merge` joins the shards.
+    #[arg(long, value_name = "K/N")]
+    pub(crate) shard: Option<Shard>,
+    /// Continue an interrupted run (or shard): keep the parts it committed, discard any
+    /// half-written or damaged one, and compute only what is missing.
+    #[arg(long)]
+    pub(crate) resume: bool,
+    /// No progress bar; only the final report.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+    /// Grow the design (sobol, saltelli, mc, or lhs with batch) in doublings until the 95 %
+    /// interval of every model's P(peak_g > g_limit) has a half-width below H, or
+    /// --max-points is reached; then run the grown study as usual.
+    #[arg(long, value_name = "H")]
+    pub(crate) until_ci: Option<f64>,
+    /// The largest design --until-ci may grow to, in points.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 1_000_000,
+        requires = "until_ci"
+    )]
+    pub(crate) max_points: u64,
+}

@@ -1,0 +1,345 @@
+//! The one way columns of a Parquet file are read here: by name, one projection at a time,
+//! a batch of rows at a time. [`read_columns`] holds the columns it is asked for (for small
+//! tables, `splash plot` and the surrogate fit); [`for_each_batch`] and the passes over
+//! runs.parquet that the summary and the Sobol table make hold one batch, or what the caller
+//! keeps of it, so their memory does not grow with the row count.
+
+use std::fs::File;
+use std::path::Path;
+
+use arrow_array::cast::AsArray;
+use arrow_array::types::{Float64Type, UInt64Type};
+use arrow_array::{Array, ArrowPrimitiveType, Float64Array, RecordBatch, StringArray};
+use arrow_schema::{DataType, SchemaRef};
+use parquet::arrow::ProjectionMask;
+use parquet::arrow::arrow_reader::{ParquetRecordBatchReader, ParquetRecordBatchReaderBuilder};
+
+use crate::{Column, OutputError};
+
+/// Rows per batch: large enough that per-batch overhead vanishes, small enough that a batch
+/// of one column is half a megabyte.
+const READ_BATCH: usize = 1 << 16;
+
+/// Model code of a run whose status is not ok, in the per-run code vector of [`Statuses`].
+pub(crate) const NOT_OK: u16 = u16::MAX;
+
+/// A Parquet file opened for reading columns by name. Its schema is read once; each read is
+/// a projection of the columns it names, so the file is never decoded whole.
+pub(crate) struct Columns<'a> {
+    path: &'a Path,
+    schema: SchemaRef,
+}
+
+impl<'a> Columns<'a> {
+    /// Opens `path` and reads its schema (the footer only).
+    pub(crate) fn open(path: &'a Path) -> Result<Self, OutputError> {
+        let schema = Self::builder(path)?.schema().clone();
+        Ok(Columns { path, schema })
+    }
+
+    fn builder(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<File>, OutputError> {
+        let file = File::open(path).map_err(|e| OutputError::io(path, "cannot open", e))?;
+        ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| OutputError::parquet(path, e))
+    }
+
+    /// The index of column `name`; an unknown name is an error listing the file's columns.
+    fn index_of(&self, name: &str) -> Result<usize, OutputError> {
+        self.schema.index_of(name).map_err(|_| {
+            let have: Vec<&str> = self
+                .schema
+                .fields()
+                .iter()
+                .map(|f| f.name().as_str())
+                .collect();
+            OutputError::schema(
+                self.path,
+                name,
+                format!("no such column (the file has: {})", have.join(", ")),
+            )
+        })
+    }
+
+    /// A reader of the named columns only, in batches of [`READ_BATCH`] rows; each column
+    /// checked to have type `ty` when one is given.
+    fn reader(
+        &self,
+        names: &[&str],
+        ty: Option<&DataType>,
+    ) -> Result<ParquetRecordBatchReader, OutputError> {
+        let mut roots = Vec::with_capacity(names.len());
+        for &name in names {
+            let i = self.index_of(name)?;
+            let found = self.schema.field(i).data_type();
+            if let Some(ty) = ty.filter(|&ty| found != ty) {
+                return Err(OutputError::schema(
+                    self.path,
+                    name,
+                    format!("has type {found}, expected {ty}"),
+                ));
+            }
+            roots.push(i);
+        }
+        let builder = Self::builder(self.path)?;
+        let mask = ProjectionMask::roots(builder.parquet_schema(), roots);
+        builder
+            .with_projection(mask)
+            .with_batch_size(READ_BATCH)
+            .build()
+            .map_err(|e| OutputError::parquet(self.path, e))
+    }
+
+    fn batches(
+        &self,
+        reader: ParquetRecordBatchReader,
+    ) -> impl Iterator<Item = Result<RecordBatch, OutputError>> + '_ {
+        reader.map(|b| b.map_err(|e| OutputError::arrow(self.path, e)))
+    }
+
+    /// Calls `f` with the columns `names` (in that order, a name may repeat) of each batch of
+    /// rows, in file order.
+    pub(crate) fn for_each_batch(
+        &self,
+        names: &[&str],
+        mut f: impl FnMut(Vec<Column>),
+    ) -> Result<(), OutputError> {
+        let reader = self.reader(names, None)?;
+        for batch in self.batches(reader) {
+            let batch = batch?;
+            let cols = names
+                .iter()
+                .map(|name| self.column(&batch, name))
+                .collect::<Result<Vec<_>, _>>()?;
+            f(cols);
+        }
+        Ok(())
+    }
+
+    /// Column `name` of `batch` as a [`Column`].
+    fn column(&self, batch: &RecordBatch, name: &str) -> Result<Column, OutputError> {
+        let col = batch.column_by_name(name).expect("projected column");
+        Ok(match col.data_type() {
+            DataType::Float64 => Column::F64(col.as_primitive::<Float64Type>().iter().collect()),
+            DataType::UInt64 => Column::U64(col.as_primitive::<UInt64Type>().values().to_vec()),
+            DataType::Utf8 => Column::Text(
+                col.as_string::<i32>()
+                    .iter()
+                    .map(|s| s.map(str::to_string))
+                    .collect(),
+            ),
+            other => {
+                return Err(OutputError::schema(
+                    self.path,
+                    name,
+                    format!("type {other} is not read here"),
+                ));
+            }
+        })
+    }
+
+    /// Streams one column of primitive type `T` (Float64 or UInt64), calling `f(run, value)`
+    /// for every run in file order with `None` for a null; the column must have `n_runs` rows.
+    fn for_each<T: ArrowPrimitiveType>(
+        &self,
+        column: &str,
+        n_runs: usize,
+        mut f: impl FnMut(usize, Option<T::Native>) -> Result<(), OutputError>,
+    ) -> Result<(), OutputError> {
+        let reader = self.reader(&[column], Some(&T::DATA_TYPE))?;
+        let mut row = 0usize;
+        for batch in self.batches(reader) {
+            let batch = batch?;
+            let col = batch.column(0).as_primitive::<T>();
+            if row + col.len() > n_runs {
+                return Err(OutputError::schema(
+                    self.path,
+                    column,
+                    "has more rows than the model column",
+                ));
+            }
+            for (i, v) in col.iter().enumerate() {
+                f(row + i, v)?;
+            }
+            row += col.len();
+        }
+        if row != n_runs {
+            return Err(OutputError::schema(
+                self.path,
+                column,
+                "has fewer rows than the model column",
+            ));
+        }
+        Ok(())
+    }
+
+    /// `for_each` on a Float64 column.
+    pub(crate) fn for_each_f64(
+        &self,
+        column: &str,
+        n_runs: usize,
+        f: impl FnMut(usize, Option<f64>) -> Result<(), OutputError>,
+    ) -> Result<(), OutputError> {
+        self.for_each::<Float64Type>(column, n_runs, f)
+    }
+
+    /// `for_each` on a UInt64 column.
+    pub(crate) fn for_each_u64(
+        &self,
+        column: &str,
+        n_runs: usize,
+        f: impl FnMut(usize, Option<u64>) -> Result<(), OutputError>,
+    ) -> Result<(), OutputError> {
+        self.for_each::<UInt64Type>(column, n_runs, f)
+    }
+
+    /// The first pass over a runs table: the models and statuses of every run.
+    pub(crate) fn models_and_statuses(&self) -> Result<Statuses, OutputError> {
+        let reader = self.reader(&["model", "status"], Some(&DataType::Utf8))?;
+        let mut models: Vec<String> = Vec::new();
+        let mut n_failed: Vec<u64> = Vec::new();
+        let mut codes: Vec<u16> = Vec::new();
+        for batch in self.batches(reader) {
+            let batch = batch?;
+            let model: &StringArray = batch.column(0).as_string();
+            let status: &StringArray = batch.column(1).as_string();
+            for i in 0..batch.num_rows() {
+                if model.is_null(i) || status.is_null(i) {
+                    let c = if model.is_null(i) { "model" } else { "status" };
+                    return Err(OutputError::schema(
+                        self.path,
+                        c,
+                        format!("null in run {}", codes.len()),
+                    ));
+                }
+                let name = model.value(i);
+                // Studies have a handful of models: a linear scan beats hashing here.
+                let m = match models.iter().position(|s| s == name) {
+                    Some(m) => m,
+                    None if models.len() < NOT_OK as usize => {
+                        models.push(name.to_string());
+                        n_failed.push(0);
+                        models.len() - 1
+                    }
+                    None => {
+                        return Err(OutputError::schema(
+                            self.path,
+                            "model",
+                            "more than 65534 distinct models",
+                        ));
+                    }
+                };
+                if status.value(i) == "ok" {
+                    codes.push(m as u16);
+                } else {
+                    n_failed[m] += 1;
+                    codes.push(NOT_OK);
+                }
+            }
+        }
+        Ok(Statuses {
+            models,
+            codes,
+            n_failed,
+        })
+    }
+
+    /// A pass over one output of a runs table: the non-null values of `output` of the ok runs
+    /// (by `codes`, from [`models_and_statuses`](Self::models_and_statuses)), appended to
+    /// `values[model]`.
+    pub(crate) fn collect_ok_values(
+        &self,
+        output: &str,
+        codes: &[u16],
+        values: &mut [Vec<f64>],
+    ) -> Result<(), OutputError> {
+        let reader = self.reader(&[output], Some(&DataType::Float64))?;
+        let mut row = 0usize;
+        for batch in self.batches(reader) {
+            let batch = batch?;
+            let col: &Float64Array = batch.column(0).as_primitive::<Float64Type>();
+            let codes = codes.get(row..row + col.len()).ok_or_else(|| {
+                OutputError::schema(self.path, output, "has more rows than the model column")
+            })?;
+            for (i, (&code, &v)) in codes.iter().zip(col.values()).enumerate() {
+                if code != NOT_OK && col.is_valid(i) {
+                    values[code as usize].push(v);
+                }
+            }
+            row += col.len();
+        }
+        if row != codes.len() {
+            return Err(OutputError::schema(
+                self.path,
+                output,
+                "has fewer rows than the model column",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What the first pass over a runs table learns from its `model` and `status` columns.
+pub(crate) struct Statuses {
+    /// Model names in order of first appearance.
+    pub(crate) models: Vec<String>,
+    /// Per run: the model's index in `models` if the run is ok, else `NOT_OK`.
+    pub(crate) codes: Vec<u16>,
+    /// Per model: runs whose status is not ok.
+    pub(crate) n_failed: Vec<u64>,
+}
+
+/// Read the named columns of a Parquet file (any row count, in file order). An unknown name
+/// is an error listing the columns the file has.
+pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Column>, OutputError> {
+    let columns = Columns::open(path)?;
+    let mut out: Option<Vec<Column>> = None;
+    columns.for_each_batch(names, |batch| match out.as_mut() {
+        None => out = Some(batch),
+        Some(out) => out
+            .iter_mut()
+            .zip(batch)
+            .for_each(|(all, part)| all.append(part)),
+    })?;
+    match out {
+        Some(out) => Ok(out),
+        // No rows: empty columns of the file's types.
+        None => names
+            .iter()
+            .map(|name| {
+                let i = columns.index_of(name)?;
+                Ok(match columns.schema.field(i).data_type() {
+                    DataType::UInt64 => Column::U64(vec![]),
+                    DataType::Utf8 => Column::Text(vec![]),
+                    _ => Column::F64(vec![]),
+                })
+            })
+            .collect(),
+    }
+}
+
+/// Calls `f` with the columns `names` (in that order) of each batch of rows of the Parquet
+/// file at `path`, in file order; an unknown name is an error listing the file's columns, as
+/// in [`read_columns`]. Memory: one batch of the named columns, where `read_columns` would
+/// hold every value of every column asked for (for a pass over runs.parquet, such as a
+/// figure's histogram).
+///
+/// ```
+/// # use splash_output::{Column, for_each_batch, write_table};
+/// let dir = std::env::temp_dir().join(format!("splash-batches-doctest-{}", std::process::id()));
+/// let path = write_table(&dir, "t.parquet", &[("n", Column::U64((0..100_000).collect()))], &[])?;
+/// let mut sum = 0;
+/// for_each_batch(&path, &["n"], |cols| {
+///     if let Column::U64(v) = &cols[0] {
+///         sum += v.iter().sum::<u64>();
+///     }
+/// })?;
+/// assert_eq!(sum, 99_999 * 100_000 / 2);
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// # Ok::<(), splash_output::OutputError>(())
+/// ```
+pub fn for_each_batch(
+    path: &Path,
+    names: &[&str],
+    mut f: impl FnMut(&[Column]),
+) -> Result<(), OutputError> {
+    Columns::open(path)?.for_each_batch(names, |cols| f(&cols))
+}
