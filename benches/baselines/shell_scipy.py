@@ -4,7 +4,7 @@ Usage: python3 benches/baselines/shell_scipy.py
 
 Bingman's thesis shell (R = 24 in, h = 0.040 in, E = 10.5e6 psi, W = 30 lb, V0 = 20 ft/s,
 water 62.5 lb/ft^3, eq. 2.34 stiffness, no damping, chi = 1, M_s = 0), over t_end = 15 ms,
-with the formulation Splash integrates (crates/models/src/shell/model.rs): state
+with the formulation Splash integrates (crates/models/src/shell/rhs.rs): state
 [y1, j, delta, y_rigid] (j the water's impulse on the body, so v1 = V0 - j/M), in s = sqrt(t),
 where the start is regular. RK45, rtol 1e-8, as issue 3 asks. Only the integration is timed:
 Splash additionally locates peaks and zero crossings on its dense output, so the comparison

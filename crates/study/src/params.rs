@@ -482,9 +482,10 @@ fn parse_range(table: &Table, quant: &Quant) -> Result<Varied, StudyError> {
 mod tests {
     use super::*;
 
-    /// The input table's order is the designs' dimension order (a grid's first input varies
-    /// slowest, a random design draws input d from word pair d): pinned, because reordering
-    /// the table would move every point of every random design.
+    /// The input table's order is the runs table's column order and a grid's nesting (its
+    /// first input varies slowest): pinned, because reordering the table would reorder every
+    /// grid's points and every table's columns. (Random designs draw each input from its own
+    /// fixed `draw`, so a new input, wherever it goes, moves no random point.)
     #[test]
     fn input_order_is_the_designs_dimension_order() {
         let order: Vec<&str> = Input::ALL.iter().map(|i| i.column()).collect();
