@@ -68,7 +68,7 @@ def main():
         fail(f"{len(df)} rows, expected {a.expect_runs}")
     if list(df["run_id"]) != list(range(len(df))):
         fail("run_id is not 0..n in order")
-    if not set(df["status"]).issubset({"ok", "invalid", "diverged", "failed"}):
+    if not set(df["status"]).issubset({"ok", "invalid", "diverged", "failed", "truncated"}):
         fail(f"unknown statuses {set(df['status'])}")
     ok = df[df["status"] == "ok"]
     if ok["peak_g"].isna().any() or (ok["peak_g"] <= 0).any():

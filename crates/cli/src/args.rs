@@ -49,6 +49,10 @@ pub(crate) enum Command {
         /// Worker threads (default: one per core).
         #[arg(long)]
         threads: Option<usize>,
+        /// Delete the results another study file left under <out>/<name>/ first; without it
+        /// the envelope is refused there.
+        #[arg(long)]
+        force: bool,
     },
     /// One run's time history (deceleration, velocity, deflection, pressure against time) as a
     /// stacked PNG, by re-running design point POINT of the study.
@@ -157,6 +161,11 @@ pub(crate) struct RunArgs {
     /// No progress bar; only the final report.
     #[arg(long)]
     pub(crate) quiet: bool,
+    /// Delete the results another study file left under <out>/<name>/ (every table, figure,
+    /// shard and part Splash wrote there, nothing else) and run this one; without it such a
+    /// run is refused. Over a complete result of the same study, compute it again.
+    #[arg(long, conflicts_with_all = ["resume", "shard"])]
+    pub(crate) force: bool,
     /// Grow the design (sobol, saltelli, mc, or lhs with batch) in doublings until the 95 %
     /// interval of every model's P(peak_g > g_limit) has a half-width below H, or
     /// --max-points is reached; then run the grown study as usual.

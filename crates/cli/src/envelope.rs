@@ -3,11 +3,12 @@
 
 use anyhow::{Context, Result};
 use rayon::prelude::*;
-use splash_core::{Case, Input};
+use splash_core::{Case, Input, STUDY_HASH_KEY};
 use splash_output::{Column, write_table};
 use splash_plot::{Line, axis_label};
 use splash_runner::envelope::{EnvelopeResult, EnvelopeSearch, EnvelopeStatus, max_safe_velocity};
 use splash_study::Study;
+use splash_sweep::{ENVELOPE_FIGURE, ENVELOPE_FILE};
 use std::collections::HashSet;
 use std::path::Path;
 
@@ -47,13 +48,8 @@ pub fn run(
 
     let dir = out.join(study.name());
     let columns = table_columns(study, &inputs, &combos, &jobs, &results);
-    let table = write_table(
-        &dir,
-        "envelope.parquet",
-        &columns,
-        &metadata(study, &search),
-    )
-    .context("writing envelope.parquet")?;
+    let table = write_table(&dir, ENVELOPE_FILE, &columns, &metadata(study, &search))
+        .context("writing envelope.parquet")?;
     let figure = draw(study, &inputs, &combos, &jobs, &results, limit_g, &dir)?;
 
     let count = |s: EnvelopeStatus| results.iter().filter(|r| r.status == s).count();
@@ -156,6 +152,9 @@ fn table_columns<'a>(
 /// The study's provenance, the build, and how the search was done.
 fn metadata(study: &Study, search: &EnvelopeSearch) -> Vec<(String, String)> {
     let mut metadata = study.provenance().key_values();
+    if let Ok(hash) = study.hash() {
+        metadata.push((STUDY_HASH_KEY.into(), hash));
+    }
     metadata.push(("splash.version".into(), env!("CARGO_PKG_VERSION").into()));
     metadata.push(("splash.commit".into(), env!("SPLASH_COMMIT").into()));
     metadata.push(("splash.envelope.limit_g".into(), search.limit_g.to_string()));
@@ -251,7 +250,7 @@ fn draw(
         .map_or("(no other input varies)".to_string(), |&k| {
             axis_label(inputs[k].column())
         });
-    let out = dir.join("envelope.png");
+    let out = dir.join(ENVELOPE_FIGURE);
     let top = results
         .iter()
         .any(|r| r.status == EnvelopeStatus::NoneExceed);

@@ -72,7 +72,8 @@ fn dispatch(command: Command) -> Result<i32> {
             limit_g,
             out,
             threads,
-        } => envelope_command(&study, limit_g, &out, threads),
+            force,
+        } => envelope_command(&study, limit_g, &out, threads, force),
         Command::History {
             study,
             point,
@@ -162,7 +163,7 @@ fn run_command(args: RunArgs) -> Result<i32> {
     }
     let outcome = match args.shard {
         Some(k) => sweep::run_shard(&study, &args.study, &args.out, k, &opts, progress),
-        None => run(&study, &args.out, &opts, progress),
+        None => run(&study, &args.out, &opts, args.force, progress),
     };
     Ok(outcome.unwrap_or_else(|e| {
         eprintln!("error: {e:#}");
@@ -187,8 +188,15 @@ fn grown(study: &Study, half_width: f64, max_points: u64, threads: Option<usize>
     Ok(g.study)
 }
 
-/// `splash envelope`: checks the limit and the study's velocity range, then computes.
-fn envelope_command(study: &Path, limit_g: f64, out: &Path, threads: Option<usize>) -> Result<i32> {
+/// `splash envelope`: checks the limit, the study's velocity range and the result directory
+/// (writable, and holding no other study's results unless `force`), then computes.
+fn envelope_command(
+    study: &Path,
+    limit_g: f64,
+    out: &Path,
+    threads: Option<usize>,
+    force: bool,
+) -> Result<i32> {
     let s = load(study)?;
     anyhow::ensure!(
         limit_g.is_finite() && limit_g > 0.0,
@@ -197,9 +205,25 @@ fn envelope_command(study: &Path, limit_g: f64, out: &Path, threads: Option<usiz
     let range = s
         .velocity_range()
         .with_context(|| format!("{}", study.display()))?;
+    let dir = out.join(s.name());
+    writable(&dir)?;
+    if force {
+        splash_sweep::clear(&dir)?;
+    } else {
+        splash_sweep::check_same_study(&dir, &s.hash()?)?;
+    }
     Ok(reported(crate::envelope::run(
         &s, range, limit_g, out, threads,
     )))
+}
+
+/// Fails, before any work, unless `dir` can be created and written to.
+fn writable(dir: &Path) -> Result<()> {
+    let probe = dir.join(".splash-write-probe");
+    std::fs::create_dir_all(dir)
+        .and_then(|()| std::fs::write(&probe, b""))
+        .and_then(|()| std::fs::remove_file(&probe))
+        .with_context(|| format!("{} is not a directory splash can write to", dir.display()))
 }
 
 /// `splash scaling`: measures, then prints the table of figures.
@@ -245,6 +269,9 @@ fn check(study: &Study) {
         println!("  varied     {}", varied.join(", "));
     }
     println!("  runs       {}", n.saturating_mul(m));
+    for (model, window) in study.windows() {
+        println!("  window     {model}: {window}");
+    }
     if let Some(layout) = study.saltelli() {
         println!(
             "  saltelli   {} base samples over {} (A, B and one AB block each: {} points)",
@@ -258,8 +285,8 @@ fn check(study: &Study) {
     }
 }
 
-fn run(study: &Study, out: &Path, opts: &RunOptions, progress: bool) -> Result<i32> {
-    let report = sweep::run_whole(study, out, opts, progress)?;
+fn run(study: &Study, out: &Path, opts: &RunOptions, force: bool, progress: bool) -> Result<i32> {
+    let report = sweep::run_whole(study, out, opts, force, progress)?;
     report.print(study);
     Ok(if report.tally.not_ok() > 0 {
         EXIT_RUNS_FAILED
@@ -289,8 +316,8 @@ pub struct RunReport {
 
 /// Run a study end to end (design, runs, runs.parquet, summary.parquet) under `out/<name>/`,
 /// on `threads` workers (default: one per core). `progress` draws a bar when stderr is a
-/// terminal. Shared by `splash run` and the end-to-end benchmark. An interrupted earlier run
-/// of the study under `out` is an error (see [`RunOptions::resume`]).
+/// terminal. Shared by `splash run` and the end-to-end benchmark. It always computes:
+/// whatever Splash wrote under `out/<name>/` before is deleted first (`splash run --force`).
 pub fn run_study(
     study: &Study,
     out: &Path,
@@ -301,7 +328,7 @@ pub fn run_study(
         threads,
         resume: false,
     };
-    sweep::run_whole(study, out, &opts, progress)
+    sweep::run_whole(study, out, &opts, true, progress)
 }
 
 /// summary.parquet and peak_g.png next to a finished runs.parquet: what `splash run` and

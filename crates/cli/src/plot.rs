@@ -102,7 +102,7 @@ pub fn peak_histogram(study: &Study, runs: &Path) -> Result<Option<PathBuf>> {
     if series.is_empty() {
         return Ok(None);
     }
-    let out = runs.with_file_name("peak_g.png");
+    let out = runs.with_file_name(splash_sweep::PEAK_FIGURE);
     let refs: Vec<(&str, &[f64])> = series
         .iter()
         .map(|(m, v)| (m.as_str(), v.as_slice()))

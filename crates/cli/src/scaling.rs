@@ -6,9 +6,11 @@
 //! and `scaling.png`, and checks that every thread count gave the same data (digest).
 
 use anyhow::{Context, Result, ensure};
+use splash_core::STUDY_HASH_KEY;
 use splash_output::{Column, data_digest, write_table};
 use splash_plot::{Line, lines};
 use splash_study::Study;
+use splash_sweep::{SCALING_FIGURE, SCALING_FILE};
 use std::path::{Path, PathBuf};
 
 use crate::RunOptions;
@@ -54,7 +56,7 @@ pub fn scaling(
                 threads: Some(t),
                 resume: false,
             };
-            let report = run_whole(study, &scratch, &opts, false)
+            let report = run_whole(study, &scratch, &opts, true, false)
                 .with_context(|| format!("running {} on {t} threads", study.name()))?;
             best = best.min(report.seconds);
             runs = report.tally.runs;
@@ -84,7 +86,7 @@ pub fn scaling(
     let col = |f: fn(&Point) -> f64| Column::F64(points.iter().map(|p| Some(f(p))).collect());
     let table = write_table(
         &dir,
-        "scaling.parquet",
+        SCALING_FILE,
         &[
             (
                 "threads",
@@ -97,6 +99,15 @@ pub fn scaling(
         ],
         &[
             ("splash.study_name".into(), study.name().into()),
+            (STUDY_HASH_KEY.into(), study.hash()?),
+            ("splash.version".into(), env!("CARGO_PKG_VERSION").into()),
+            ("splash.commit".into(), env!("SPLASH_COMMIT").into()),
+            (
+                "splash.scaling.cores".into(),
+                std::thread::available_parallelism()
+                    .map_or(0, |n| n.get())
+                    .to_string(),
+            ),
             (
                 "splash.scaling".into(),
                 format!(
@@ -106,7 +117,7 @@ pub fn scaling(
             ),
         ],
     )?;
-    let figure = dir.join("scaling.png");
+    let figure = dir.join(SCALING_FIGURE);
     let x: Vec<f64> = points.iter().map(|p| p.threads as f64).collect();
     let first = points[0].threads as f64;
     lines(

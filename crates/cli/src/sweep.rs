@@ -6,11 +6,11 @@
 
 use anyhow::{Context, Result};
 use splash_core::Case;
-use splash_output::RunsLayout;
+use splash_output::{RUNS_FILE, RunsLayout};
 use splash_study::Study;
 use splash_sweep::{
-    Build, Event, RunOptions, Shard, StudyTables, SweepError, TableTarget, compute_shard,
-    compute_table, summary_metadata,
+    Build, Event, PARTS_DIR, RunOptions, Shard, StudyTables, SweepError, TableTarget,
+    check_same_study, clear, compute_shard, compute_table, summary_metadata,
 };
 use std::path::Path;
 use std::time::Instant;
@@ -30,7 +30,8 @@ pub fn exit_code_of(e: &anyhow::Error) -> i32 {
             SweepError::Interrupted { .. }
             | SweepError::ManifestMismatch { .. }
             | SweepError::OtherStudy { .. }
-            | SweepError::Locked { .. },
+            | SweepError::Locked { .. }
+            | SweepError::OtherResult { .. },
         ) => crate::EXIT_BAD_INPUT,
         _ => crate::EXIT_RUNS_FAILED,
     }
@@ -52,13 +53,19 @@ pub(crate) fn tables(study: &Study) -> Result<StudyTables<'_, impl Fn(u64) -> Ca
 }
 
 /// What the sweep says as it goes, on stderr, and the progress bar (drawn only when
-/// `progress` and stderr is a terminal).
-fn reporter(progress: bool) -> impl FnMut(Event<'_>) + Send {
+/// `progress` and stderr is a terminal). `asked_resume`: whether the user passed `--resume`
+/// (or the run found its study's result complete and only reports it).
+fn reporter(progress: bool, asked_resume: bool) -> impl FnMut(Event<'_>) + Send {
     let mut bar = None;
     move |event| match event {
-        Event::Complete { table } => {
+        Event::Complete { table } if asked_resume => {
             eprintln!("resume: {} is already complete", table.display())
         }
+        Event::Complete { table } => eprintln!(
+            "{} is already complete for this study file; its report follows (--force \
+             computes it again)",
+            table.display()
+        ),
         Event::Recompute { table, problem } => eprintln!(
             "resume: {} will be computed again: it {problem}",
             table.display()
@@ -87,18 +94,43 @@ fn reporter(progress: bool) -> impl FnMut(Event<'_>) + Send {
     }
 }
 
-/// `splash run STUDY [--resume]`: the whole study into `<out>/<name>/runs.parquet`, then the
-/// summary and the figure.
+/// `splash run STUDY [--resume] [--force]`: the whole study into
+/// `<out>/<name>/runs.parquet`, then the summary and the figure. Over the results of another
+/// study file it refuses unless `force`, which deletes them first; over a complete result of
+/// the same study it reports that result instead of computing it again (unless `force`).
 pub fn run_whole(
     study: &Study,
     out: &Path,
     opts: &RunOptions,
+    force: bool,
     progress: bool,
 ) -> Result<crate::RunReport> {
     let started = Instant::now();
     let t = tables(study)?;
-    let target = TableTarget::whole(&out.join(study.name()), t.total_runs());
-    let done = compute_table(&t, &target, opts, &mut reporter(progress))?;
+    let dir = out.join(study.name());
+    let asked_resume = opts.resume;
+    let mut opts = *opts;
+    if force {
+        let removed = clear(&dir)?;
+        if !removed.is_empty() {
+            eprintln!(
+                "--force: deleted {} files and directories of an earlier result in {}",
+                removed.len(),
+                dir.display()
+            );
+        }
+    } else {
+        check_same_study(&dir, &t.hash)?;
+        // The same study's complete result, with no interrupted run beside it, is only
+        // reported: resuming finds it complete and computes nothing.
+        let parts = dir.join(PARTS_DIR);
+        let no_parts = std::fs::read_dir(&parts).map_or(true, |mut d| d.next().is_none());
+        if dir.join(RUNS_FILE).exists() && no_parts {
+            opts.resume = true;
+        }
+    }
+    let target = TableTarget::whole(&dir, t.total_runs());
+    let done = compute_table(&t, &target, &opts, &mut reporter(progress, asked_resume))?;
     let (summary, figure, sobol) =
         crate::summarize(study, &done.table, summary_metadata(&done.metadata))?;
     Ok(crate::RunReport {
@@ -131,7 +163,14 @@ pub fn run_shard(
         .map(Path::to_path_buf)
         .unwrap_or_default();
     let dir = out.join(study.name());
-    let done = compute_shard(&t, &dir, study_dir, shard, opts, &mut reporter(progress))?;
+    let done = compute_shard(
+        &t,
+        &dir,
+        study_dir,
+        shard,
+        opts,
+        &mut reporter(progress, opts.resume),
+    )?;
     let secs = started.elapsed().as_secs_f64();
     let points = shard.points(study.n_points());
     println!(

@@ -15,6 +15,10 @@ pub enum RunError {
     /// Anything else that went wrong inside the model, including a caught panic (status `failed`).
     #[error("{0}")]
     Failed(String),
+    /// The time window ended before the answer was complete (a peak still rising): the
+    /// numbers would be too low, so none is given (status `truncated`).
+    #[error("{0}")]
+    Truncated(String),
 }
 
 impl RunError {
@@ -24,6 +28,7 @@ impl RunError {
             RunError::Invalid(_) => Status::Invalid,
             RunError::Diverged(_) => Status::Diverged,
             RunError::Failed(_) => Status::Failed,
+            RunError::Truncated(_) => Status::Truncated,
         }
     }
 }

@@ -16,15 +16,18 @@ pub enum Status {
     Diverged,
     /// Anything else, including a panic caught in the model.
     Failed,
+    /// The time window ended before the answer was complete.
+    Truncated,
 }
 
 impl Status {
     /// Every status, in the order of their codes.
-    pub const ALL: [Status; 4] = [
+    pub const ALL: [Status; 5] = [
         Status::Ok,
         Status::Invalid,
         Status::Diverged,
         Status::Failed,
+        Status::Truncated,
     ];
 
     /// The `status` column's text.
@@ -34,6 +37,7 @@ impl Status {
             Status::Invalid => "invalid",
             Status::Diverged => "diverged",
             Status::Failed => "failed",
+            Status::Truncated => "truncated",
         }
     }
 
@@ -87,7 +91,7 @@ pub struct Tally {
     /// Rows written.
     pub runs: u64,
     /// Rows per status, in `Status::ALL` order.
-    pub by_status: [u64; 4],
+    pub by_status: [u64; Status::ALL.len()],
 }
 
 impl Tally {

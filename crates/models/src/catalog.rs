@@ -41,6 +41,18 @@ impl SettingsTable {
     }
 }
 
+/// The time window a model's peaks are taken over, as `splash check` reports it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TimeWindow {
+    /// `[solver]`'s: automatic (doubled until the peak has passed, up to `t_max`) or the
+    /// study's fixed `t_end`, a peak cut off by which is `truncated`.
+    Solver,
+    /// The model's own, described.
+    Own(&'static str),
+    /// None: the model has no time (a test function).
+    Timeless,
+}
+
 /// Why a model could not be built from a study's settings.
 pub type BuildError = String;
 
@@ -58,6 +70,8 @@ pub struct ModelInfo {
     pub tables: &'static [SettingsTable],
     /// The outputs it fills; every other output of its rows is null.
     pub outputs: &'static [Output],
+    /// The time window of its peaks.
+    pub window: TimeWindow,
     /// The model, built with a study's settings.
     pub build: fn(&Settings) -> Result<Arc<dyn Model>, BuildError>,
 }

@@ -23,10 +23,11 @@ pub mod surrogate;
 pub mod units;
 
 pub use analytic::{Ishigami, SobolG};
-pub use catalog::{BuildError, ModelInfo, SettingsTable};
+pub use catalog::{BuildError, ModelInfo, SettingsTable, TimeWindow};
 pub use rigid::{Rigid, Theory};
 pub use settings::{
-    DryFrequency, RigidMethod, Settings, ShellOptions, ShellStiffness, SolverSettings, SphSettings,
+    DryFrequency, PEAK_PASSED_FRACTION, RigidMethod, Settings, ShellOptions, ShellStiffness,
+    SolverSettings, SphSettings, Window,
 };
 pub use shell::{Formulation, Shell};
 pub use splash_core::{

@@ -15,7 +15,7 @@
 
 use crate::body::{Body, Footprints};
 use crate::numeric::{self, NumericError};
-use crate::settings::{RigidMethod, SolverSettings};
+use crate::settings::{PEAK_PASSED_FRACTION, RigidMethod, SolverSettings, Window};
 use crate::{Case, G0, Model, Record, RunError, Sample};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -452,37 +452,54 @@ fn diverged(e: NumericError) -> RunError {
     RunError::Diverged(format!("rigid model quadrature failed: {e}"))
 }
 
-/// Run a rigid model on a case.
+/// Run a rigid model on a case: the closed form for the sphere, otherwise the general path
+/// over each window of `solver` in turn until the peak has passed ([`Window`]).
 pub fn run_rigid(case: &Case, theory: Theory, solver: &SolverSettings) -> Result<Record, RunError> {
     let p = RigidProblem::new(case, theory, solver)?;
     if solver.rigid_method == RigidMethod::BingmanFd {
         return Ok(bingman_fd_record(&p, case));
     }
-    if let Body::Sphere { radius_m } = case.body
-        && let Some(rec) = sphere_record(&p, radius_m, case)
-    {
-        return Ok(rec);
+    if let Body::Sphere { radius_m } = case.body {
+        let cf = sphere_closed_form(&p, radius_m);
+        let t = cf.time(cf.peak_sin_phi());
+        // The closed form needs no window, but the peak must come inside the one allowed.
+        let allowed = match solver.window {
+            Window::Fixed => solver.t_end_s,
+            Window::Auto => solver.t_max_s.max(solver.t_end_s),
+        };
+        if t <= allowed {
+            return Ok(sphere_record(&p, &cf, case));
+        }
     }
-    general_record(&p, case)
+    // The first window is `p`'s own; each later one needs its own footprints (their depth).
+    let mut first = Some(p);
+    solver.windowed(|t_end| {
+        let p = match first.take() {
+            Some(p) => p,
+            None => RigidProblem::new(case, theory, &solver.over(t_end))?,
+        };
+        let (record, at_end) = general_record(&p, case)?;
+        Ok((record, at_end.map(|a| a / G0)))
+    })
 }
 
-/// The closed form, or `None` when the peak falls outside the window (the general path then
-/// takes the window end).
-fn sphere_record(p: &RigidProblem, radius: f64, case: &Case) -> Option<Record> {
-    let cf = SphereClosedForm {
+/// The von Karman (or Wagner) sphere's closed form for the problem's inputs.
+fn sphere_closed_form(p: &RigidProblem, radius: f64) -> SphereClosedForm {
+    SphereClosedForm {
         c: p.k_eff * p.rho * radius.powi(3) / p.mass,
         radius,
         v0: p.v0,
-    };
+    }
+}
+
+/// The closed form's record.
+fn sphere_record(p: &RigidProblem, cf: &SphereClosedForm, case: &Case) -> Record {
     let s = cf.peak_sin_phi();
     let t = cf.time(s);
-    if t > p.t_end {
-        return None;
-    }
     let a = cf.decel(s);
     let force = p.mass * a;
-    let r = radius * s * p.kappa;
-    Some(Record {
+    let r = cf.radius * s * p.kappa;
+    Record {
         peak_g: Some(a / G0),
         first_peak_g: Some(a / G0),
         t_peak_s: Some(t),
@@ -491,11 +508,14 @@ fn sphere_record(p: &RigidProblem, radius: f64, case: &Case) -> Option<Record> {
         shock_pressure_pa: Some(shock_pressure(case)),
         shock_duration_s: shock_duration_s(case),
         ..Record::default()
-    })
+    }
 }
 
 /// The general path: quadrature to the window end, bracketed peaks, quadrature to the peak.
-pub fn general_record(p: &RigidProblem, case: &Case) -> Result<Record, RunError> {
+/// With the record, the deceleration at the window's end (m/s^2) when the peak has not passed
+/// there (the largest value is the window's end, or the deceleration has not fallen to
+/// [`PEAK_PASSED_FRACTION`] of it), `None` when the answer is complete.
+pub fn general_record(p: &RigidProblem, case: &Case) -> Result<(Record, Option<f64>), RunError> {
     let y_end = p.depth_at_end().map_err(diverged)?;
     let (first, peak) = rigid_peaks(p, y_end);
     let t_peak = p.time_between(0.0, peak.y).map_err(diverged)?;
@@ -507,7 +527,9 @@ pub fn general_record(p: &RigidProblem, case: &Case) -> Result<Record, RunError>
             peak.y
         )));
     }
-    Ok(Record {
+    let at_end = p.decel(y_end);
+    let passed = peak.y < y_end && at_end <= PEAK_PASSED_FRACTION * peak.decel;
+    let record = Record {
         peak_g: Some(peak.decel / G0),
         first_peak_g: first.map(|f| f.decel / G0),
         t_peak_s: Some(t_peak.min(p.t_end)),
@@ -516,7 +538,8 @@ pub fn general_record(p: &RigidProblem, case: &Case) -> Result<Record, RunError>
         shock_pressure_pa: Some(shock_pressure(case)),
         shock_duration_s: shock_duration_s(case),
         ..Record::default()
-    })
+    };
+    Ok((record, (!passed).then_some(at_end)))
 }
 
 /// One printed line of the Appendix A scheme (Table VII's columns), SI.

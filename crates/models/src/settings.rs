@@ -5,6 +5,7 @@
 use std::sync::Arc;
 
 use crate::surrogate::Surrogate;
+use crate::{Record, RunError};
 
 /// The spring law K(y) of the shell models: the stiffness of the shallow spherical shell under
 /// the water pressure, spread uniformly over the footprint circle of radius c = r(y1).
@@ -130,12 +131,34 @@ pub enum RigidMethod {
     BingmanFd,
 }
 
+/// How a model's time window is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Window {
+    /// `t_end_s` is the first window, doubled until the answer is complete (the deceleration's
+    /// maximum passed and fallen to [`PEAK_PASSED_FRACTION`] of it, or a closed form used),
+    /// up to `t_max_s`; a peak still not passed there is `truncated`. Default (no `t_end`).
+    #[default]
+    Auto,
+    /// The study's `[solver] t_end`: the one window; a peak it cuts off is `truncated`.
+    Fixed,
+}
+
+/// The fraction of its maximum the deceleration must have fallen to by the window's end for
+/// the peak to count as passed (the automatic window's test of a complete answer).
+pub const PEAK_PASSED_FRACTION: f64 = 0.5;
+
 /// Numerical settings shared by the models (`[solver]`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolverSettings {
-    /// End of the simulated window t_end, s: every peak is a peak over [0, t_end]. Default 0.015
-    /// (the thesis' run length).
+    /// End of the simulated window t_end, s: every peak is a peak over [0, t_end]. With
+    /// [`Window::Auto`] the first window, doubled as needed. Default 0.015 (the thesis' run
+    /// length).
     pub t_end_s: f64,
+    /// Whether `t_end_s` is the study's (fixed) or the automatic window's start. Default
+    /// [`Window::Auto`].
+    pub window: Window,
+    /// The cap of an automatic window, s (`[solver] t_max`). Default 1.0.
+    pub t_max_s: f64,
     /// Relative tolerance of quadratures and integrators. Default 1e-10.
     pub rtol: f64,
     /// Rigid-model integration method. Default `Converged`.
@@ -155,12 +178,101 @@ impl SolverSettings {
     /// The defaults, as a constant (for models built with them in a `const`).
     pub const DEFAULT: SolverSettings = SolverSettings {
         t_end_s: 0.015,
+        window: Window::Auto,
+        t_max_s: 1.0,
         rtol: 1e-10,
         rigid_method: RigidMethod::Converged,
         ode_rtol: 1e-8,
         thesis_replica: false,
     };
 }
+
+impl SolverSettings {
+    /// These settings over the window `t_end_s` (one step of an automatic window).
+    pub fn over(&self, t_end_s: f64) -> SolverSettings {
+        SolverSettings { t_end_s, ..*self }
+    }
+
+    /// The windows to try in turn: `t_end_s`, doubled, up to and including the cap `t_max_s`
+    /// (a `t_end_s` at or above the cap is tried alone).
+    pub fn windows(&self) -> impl Iterator<Item = f64> {
+        let (first, cap) = (self.t_end_s, self.t_max_s);
+        let mut next = Some(first);
+        std::iter::from_fn(move || {
+            let t = next?;
+            next = (t < cap).then(|| (2.0 * t).min(cap));
+            Some(t)
+        })
+    }
+
+    /// A model's record over the window these settings give, from `attempt(t_end)`, which
+    /// integrates over [0, t_end] and returns the record with, when the deceleration's peak
+    /// may be still to come, the deceleration at t_end (g).
+    ///
+    /// The first window's record stands if it is complete, or if later windows find the same
+    /// peak (within [`SAME_PEAK`]) and the first window's peak is inside it (not its end): the
+    /// answer then does not depend on how far the check looked. If the peak comes later,
+    /// [`Window::Auto`] gives the first complete window's record (`truncated` if none is, by
+    /// the cap) and [`Window::Fixed`] makes the run `truncated`.
+    pub fn windowed(
+        &self,
+        mut attempt: impl FnMut(f64) -> Result<(Record, Option<f64>), RunError>,
+    ) -> Result<Record, RunError> {
+        let mut first: Option<Record> = None;
+        let mut last = (self.t_end_s, f64::NAN);
+        for t_end in self.windows() {
+            let (record, unpassed) = attempt(t_end)?;
+            let Some(mine) = first.take() else {
+                match unpassed {
+                    None => return Ok(record),
+                    Some(g) => {
+                        (last, first) = ((t_end, g), Some(record));
+                        continue;
+                    }
+                }
+            };
+            if let Some(g) = unpassed {
+                (last, first) = ((t_end, g), Some(mine));
+                continue;
+            }
+            let inside = mine
+                .t_peak_s
+                .is_some_and(|t| t < self.t_end_s * (1.0 - 1e-9));
+            return match (mine.peak_g, record.peak_g) {
+                (Some(a), Some(b)) if inside && (b - a).abs() <= SAME_PEAK * b.abs() => Ok(mine),
+                _ if self.window == Window::Auto => Ok(record),
+                (a, b) => Err(self.truncated_before(a, b, record.t_peak_s)),
+            };
+        }
+        let advice = match self.window {
+            Window::Fixed => "raise [solver] t_end, or leave it out for an automatic window",
+            Window::Auto => "raise [solver] t_max",
+        };
+        Err(RunError::Truncated(format!(
+            "the deceleration had not passed its peak by the end of the window, t = {} ms \
+             ({:.4} g there): {advice}",
+            last.0 * 1e3,
+            last.1
+        )))
+    }
+
+    /// The error of a fixed window that ends before the peak a longer one found.
+    fn truncated_before(&self, mine: Option<f64>, later: Option<f64>, at: Option<f64>) -> RunError {
+        let g = |v: Option<f64>| v.map_or("none".to_owned(), |v| format!("{v:.4} g"));
+        RunError::Truncated(format!(
+            "the peak comes after the window's end t_end = {} ms: {} at t = {} ms, against {} \
+             inside the window: raise [solver] t_end, or leave it out for an automatic window",
+            self.t_end_s * 1e3,
+            g(later),
+            at.map_or("?".to_owned(), |t| format!("{:.3}", t * 1e3)),
+            g(mine)
+        ))
+    }
+}
+
+/// Two windows find the same peak when their peak_g agree to this relative difference (the
+/// integrators' own tolerance leaves about 1e-6).
+pub const SAME_PEAK: f64 = 1e-5;
 
 impl Default for SolverSettings {
     fn default() -> Self {

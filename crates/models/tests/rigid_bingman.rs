@@ -217,7 +217,7 @@ fn general_quadrature_agrees_with_the_closed_form_of_eq_2_16() {
         let (case, solver) = thesis_case(r, v, w, RigidMethod::Converged);
         let closed = run_rigid(&case, Theory::VonKarman, &solver).unwrap();
         let p = RigidProblem::new(&case, Theory::VonKarman, &solver).unwrap();
-        let general = general_record(&p, &case).unwrap();
+        let general = general_record(&p, &case).unwrap().0;
         for (name, a, b) in [
             ("peak_g", closed.peak_g, general.peak_g),
             ("t_peak_s", closed.t_peak_s, general.t_peak_s),

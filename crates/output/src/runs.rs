@@ -264,7 +264,7 @@ impl RunsWriter {
             return Err(OutputError::schema(
                 &self.file.partial,
                 "inputs",
-                &format!(
+                format!(
                     "run {} carries {} input values for the layout's {n_inputs} input columns",
                     r.run_id,
                     r.inputs.len()

@@ -430,7 +430,7 @@ mod tests {
     fn layout(base: usize) -> SaltelliLayout {
         SaltelliLayout {
             base: base as u64,
-            columns: vec!["x1".into(), "x2".into(), "x3".into()],
+            columns: vec!["x1", "x2", "x3"],
         }
     }
 
@@ -555,7 +555,7 @@ mod tests {
                 .to_string()
         };
         let swapped = SaltelliLayout {
-            columns: vec!["x2".into(), "x1".into(), "x3".into()],
+            columns: vec!["x2", "x1", "x3"],
             ..layout(n)
         };
         let e = err(&swapped, &boot);
@@ -568,17 +568,17 @@ mod tests {
         // Two inputs over the same 5 n points: 4 per base row, so 50 base rows, misaligned.
         let two = SaltelliLayout {
             base: (n * 5 / 4) as u64,
-            columns: vec!["x1".into(), "x2".into()],
+            columns: vec!["x1", "x2"],
         };
         let e = err(&two, &boot);
         assert!(e.contains("does not match the design"), "{e}");
         let missing = SaltelliLayout {
-            columns: vec!["x1".into(), "x2".into(), "velocity_in_s".into()],
+            columns: vec!["x1", "x2", "velocity_in_s"],
             ..layout(n)
         };
         assert!(err(&missing, &boot).contains("velocity_in_s"));
         let twice = SaltelliLayout {
-            columns: vec!["x1".into(), "x1".into(), "x3".into()],
+            columns: vec!["x1", "x1", "x3"],
             ..layout(n)
         };
         assert!(err(&twice, &boot).contains("listed twice"));

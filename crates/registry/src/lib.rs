@@ -10,7 +10,7 @@
 use std::sync::Arc;
 
 use splash_core::{Input, Model, Output};
-use splash_models::catalog::{BuildError, ModelInfo, SettingsTable};
+use splash_models::catalog::{BuildError, ModelInfo, SettingsTable, TimeWindow};
 use splash_models::surrogate::{CORRECTED, Corrected};
 use splash_models::{Formulation, Ishigami, Rigid, Settings, Shell, SobolG, Theory};
 use splash_sph::SphModel;
@@ -55,6 +55,7 @@ pub static MODELS: &[ModelInfo] = &[
         needs: &[Input::Weight],
         tables: &[],
         outputs: RIGID_OUTPUTS,
+        window: TimeWindow::Solver,
         build: |s| Ok(Arc::new(Rigid::new(Theory::VonKarman, s.solver))),
     },
     ModelInfo {
@@ -63,6 +64,7 @@ pub static MODELS: &[ModelInfo] = &[
         needs: &[Input::Weight],
         tables: &[],
         outputs: RIGID_OUTPUTS,
+        window: TimeWindow::Solver,
         build: |s| Ok(Arc::new(Rigid::new(Theory::Wagner, s.solver))),
     },
     ModelInfo {
@@ -71,6 +73,7 @@ pub static MODELS: &[ModelInfo] = &[
         needs: &[Input::Weight, Input::Gauge, Input::YoungsModulus],
         tables: &[SettingsTable::Shell, SettingsTable::Ode],
         outputs: SHELL_OUTPUTS,
+        window: TimeWindow::Solver,
         build: |s| {
             let m = Shell::new(Formulation::CentreOfGravity, s.solver, s.shell.clone());
             Ok(Arc::new(m))
@@ -81,25 +84,9 @@ pub static MODELS: &[ModelInfo] = &[
         doc: "the second formulation, eq. 2.44-2.45, with the lower surface's acceleration",
         needs: &[Input::Weight, Input::Gauge, Input::YoungsModulus],
         tables: &[SettingsTable::Shell, SettingsTable::Ode],
-        outputs: &[
-            Output::PeakG,
-            Output::FirstPeakG,
-            Output::TPeak,
-            Output::PeakForce,
-            Output::PeakPressure,
-            Output::PressureAtPeak,
-            Output::PCr,
-            Output::BucklingMargin,
-            Output::MaxDeflection,
-            Output::DeflectionMargin,
-            Output::FCoupled,
-            Output::FLate,
-            Output::FDry,
-            Output::FShift,
-            Output::PeakShellG,
-            Output::ShockPressure,
-            Output::ShockDuration,
-        ],
+        // Every output: the shell's, and the lower surface's acceleration.
+        outputs: &Output::ALL,
+        window: TimeWindow::Solver,
         build: |s| {
             let m = Shell::new(Formulation::LowerSurface, s.solver, s.shell.clone());
             Ok(Arc::new(m))
@@ -119,6 +106,9 @@ pub static MODELS: &[ModelInfo] = &[
             Output::PressureAtPeak,
             Output::ShockPressure,
         ],
+        window: TimeWindow::Own(
+            "from contact until von Karman's added mass reaches the body's, or the tank's first echo, at most the [solver] window's start",
+        ),
         build: |s| Ok(Arc::new(SphModel::with_settings(&s.sph, &s.solver))),
     },
     ModelInfo {
@@ -127,6 +117,7 @@ pub static MODELS: &[ModelInfo] = &[
         needs: &[Input::Weight],
         tables: &[SettingsTable::Surrogate],
         outputs: &CORRECTED,
+        window: TimeWindow::Solver,
         build: build_surrogate,
     },
     ModelInfo {
@@ -137,6 +128,7 @@ pub static MODELS: &[ModelInfo] = &[
         needs: &[],
         tables: &[],
         outputs: &[Output::PeakG],
+        window: TimeWindow::Timeless,
         build: |_| Ok(Arc::new(Ishigami::STANDARD)),
     },
     ModelInfo {
@@ -145,6 +137,7 @@ pub static MODELS: &[ModelInfo] = &[
         needs: &[],
         tables: &[],
         outputs: &[Output::PeakG],
+        window: TimeWindow::Timeless,
         build: |_| Ok(Arc::new(SobolG::SALTELLI)),
     },
 ];

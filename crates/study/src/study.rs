@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use splash_core::{Case, ColumnKind, Input, Model, Provenance};
-use splash_models::{ModelInfo, Settings};
+use splash_models::{ModelInfo, PEAK_PASSED_FRACTION, Settings, TimeWindow, Window};
 
 use crate::design::Design;
 use crate::error::{KeyPath, StudyError};
@@ -140,6 +140,36 @@ impl Study {
     /// options, `[surrogate]`), which its models are built with.
     pub fn settings(&self) -> &Settings {
         &self.settings
+    }
+
+    /// Each model's time window, in words, for `splash check`.
+    pub fn windows(&self) -> Vec<(&str, String)> {
+        let s = &self.settings.solver;
+        let solver = match s.window {
+            Window::Fixed => format!(
+                "t_end = {} ms, fixed (a peak it cuts off is truncated)",
+                s.t_end_s * 1e3
+            ),
+            Window::Auto => format!(
+                "automatic: {} ms, doubled until the deceleration has passed its peak and \
+                 fallen to {} % of it, at most t_max = {} ms",
+                s.t_end_s * 1e3,
+                100.0 * PEAK_PASSED_FRACTION,
+                s.t_max_s * 1e3
+            ),
+        };
+        self.models
+            .names
+            .iter()
+            .map(|name| {
+                let window = match splash_registry::find(name).map(|m| m.window) {
+                    Some(TimeWindow::Own(words)) => words.to_owned(),
+                    Some(TimeWindow::Timeless) => "none (no time)".to_owned(),
+                    Some(TimeWindow::Solver) | None => solver.clone(),
+                };
+                (name.as_str(), window)
+            })
+            .collect()
     }
 
     /// The crew g limit, in g0 units, if the study sets one.

@@ -52,6 +52,25 @@ pub enum SweepError {
         /// This study's hash.
         expected: String,
     },
+    /// The result directory holds tables of another study, or another version of this one:
+    /// a run does not overwrite them, nor leave them beside its own, unless told to.
+    #[error(
+        "{} holds the results of another study file ({} has study hash {found}; this study \
+         has {expected}); run it under another --out, or pass --force to delete the results \
+         there and run this study",
+        dir.display(),
+        table.display()
+    )]
+    OtherResult {
+        /// The result directory.
+        dir: PathBuf,
+        /// A table in it of the other study.
+        table: PathBuf,
+        /// Its study hash (`none` when it records none).
+        found: String,
+        /// This study's hash.
+        expected: String,
+    },
     /// A piece file is unusable (only where it cannot simply be recomputed).
     #[error("{}: {problem}", path.display())]
     BadPiece {

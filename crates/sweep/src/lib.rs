@@ -14,6 +14,7 @@ mod error;
 mod join;
 mod parts;
 mod piece;
+mod result_dir;
 mod run;
 mod sharded;
 mod shards;
@@ -25,6 +26,10 @@ pub use parts::{PART_WORK_S, PartsDir, PartsWriter, Scan, part_ranges, part_runs
 pub use piece::{
     END_RUN_KEY, FIRST_RUN_KEY, Piece, PieceProblem, PieceSpec, STATUS_COUNTS_KEY, STUDY_HASH_KEY,
     check_piece, format_status_counts, parse_status_counts, range_metadata,
+};
+pub use result_dir::{
+    ENVELOPE_FIGURE, ENVELOPE_FILE, PEAK_FIGURE, RESULT_FIGURES, RESULT_TABLES, SCALING_FIGURE,
+    SCALING_FILE, check_same_study, clear, recorded_hashes,
 };
 pub use run::{Event, PARTS_DIR, RunOptions, TableDone, TableTarget, compute_table};
 pub use sharded::{Unusable, builds, check_shards, compute_shard, merge_shards};

@@ -33,7 +33,7 @@ pub fn range_metadata(runs: &Range<u64>) -> [(String, String); 2] {
     ]
 }
 
-/// `ok=3,invalid=1,diverged=0,failed=0`.
+/// `ok=3,invalid=1,diverged=0,failed=0,truncated=0`.
 pub fn format_status_counts(t: &Tally) -> String {
     Status::ALL
         .iter()
@@ -248,19 +248,20 @@ mod tests {
     #[test]
     fn status_counts_round_trip_and_reject_junk() {
         let t = Tally {
-            runs: 10,
-            by_status: [6, 1, 2, 1],
+            runs: 11,
+            by_status: [6, 1, 2, 1, 1],
         };
         let s = format_status_counts(&t);
-        assert_eq!(s, "ok=6,invalid=1,diverged=2,failed=1");
+        assert_eq!(s, "ok=6,invalid=1,diverged=2,failed=1,truncated=1");
         assert_eq!(parse_status_counts(&s), Some(t));
         for bad in [
             "",
             "ok=6",
             "ok=6,invalid=1,diverged=2",
-            "ok=6,invalid=1,diverged=2,failed=1,x=1",
-            "invalid=1,ok=6,diverged=2,failed=1",
-            "ok=-1,invalid=1,diverged=2,failed=1",
+            "ok=6,invalid=1,diverged=2,failed=1",
+            "ok=6,invalid=1,diverged=2,failed=1,truncated=0,x=1",
+            "invalid=1,ok=6,diverged=2,failed=1,truncated=0",
+            "ok=-1,invalid=1,diverged=2,failed=1,truncated=0",
         ] {
             assert_eq!(parse_status_counts(bad), None, "{bad}");
         }

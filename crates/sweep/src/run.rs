@@ -171,17 +171,18 @@ pub fn compute_table<P: Fn(u64) -> Case + Sync>(
         layout: &t.layout,
         keys: &keys,
     };
-    if opts.resume && leftovers == 0 {
-        if let Some(piece) = complete_table(target, &spec, report) {
-            parts.remove()?;
-            return Ok(TableDone {
-                table: piece.path,
-                tally: piece.tally,
-                kept: target.runs.end - target.runs.start,
-                metadata: piece.metadata,
-                threads,
-            });
-        }
+    if opts.resume
+        && leftovers == 0
+        && let Some(piece) = complete_table(target, &spec, report)
+    {
+        parts.remove()?;
+        return Ok(TableDone {
+            table: piece.path,
+            tally: piece.tally,
+            kept: target.runs.end - target.runs.start,
+            metadata: piece.metadata,
+            threads,
+        });
     }
     let part = part_runs(t.mean_cost_s());
     let scan = parts_to_compute(&parts, part, &spec, opts.resume, report)?;

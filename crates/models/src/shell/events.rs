@@ -3,6 +3,7 @@
 
 use crate::numeric;
 use crate::ode::{Dense, Step};
+use crate::settings::PEAK_PASSED_FRACTION;
 use crate::{G0, Record};
 
 use super::rhs::Hot;
@@ -39,6 +40,10 @@ impl Zeros {
         })
     }
 }
+
+/// The factor on the oscillation's sampled amplitude (7 to 10 samples a cycle read a
+/// sinusoid's amplitude up to 10 % low) when bounding what a later time could reach.
+const AMPLITUDE_MARGIN: f64 = 1.25;
 
 /// Which output an event follows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -125,6 +130,12 @@ pub(super) struct Events<'a> {
     n_maxima: usize,
     zeros: Zeros,
     z_prev: f64,
+    /// The rigid body's deceleration (the load the shell oscillates about) at the latest
+    /// sample, and its largest sample so far, m/s^2.
+    rigid: (f64, f64),
+    /// The largest |flexible - rigid| deceleration over the previous half-cycle of the
+    /// oscillation and over the current one, m/s^2: its recent amplitude.
+    swing: (f64, f64),
     pub(super) evals: u32,
     /// The state at the latest sample (the window end once the integration is done).
     last: (f64, [f64; 4]),
@@ -148,6 +159,8 @@ impl<'a> Events<'a> {
             n_maxima: if wet { 4 } else { 3 },
             zeros: Zeros::default(),
             z_prev: 0.0,
+            rigid: (0.0, 0.0),
+            swing: (0.0, 0.0),
             evals: 0,
             last: (0.0, [0.0; 4]),
             pending: [None; 5],
@@ -237,8 +250,16 @@ impl<'a> Events<'a> {
             m.samples = [(s_b, g_b), (s1, g)];
             m.n += 1;
         }
-        let z = accel - hot.rigid_decel(x[3]);
-        if self.z_prev != 0.0 && (self.z_prev < 0.0) != (z < 0.0) {
+        let rigid = hot.rigid_decel(x[3]);
+        self.rigid = (rigid, self.rigid.1.max(rigid));
+        let z = accel - rigid;
+        let crossed = self.z_prev != 0.0 && (self.z_prev < 0.0) != (z < 0.0);
+        self.swing = if crossed {
+            (self.swing.1, z.abs())
+        } else {
+            (self.swing.0, self.swing.1.max(z.abs()))
+        };
+        if crossed {
             // The first five crossings are located now; later ones are kept as their step, and
             // only the last five of the window are located at the end.
             let mut step = self.cur.expect("set above");
@@ -313,6 +334,25 @@ impl<'a> Events<'a> {
             }
             self.maxima[i].offer(end, false);
         }
+    }
+
+    /// After [`Events::record`]: the c.g. deceleration at the window's end, g, when its peak
+    /// may still be to come; `None` when the answer is complete. The shell oscillates about
+    /// the load that drives it, the rigid body's deceleration. The answer is complete when the
+    /// largest deceleration is not the window's end and either that load has passed its peak
+    /// and fallen to [`PEAK_PASSED_FRACTION`] of it, or no later time can beat the peak found:
+    /// it exceeds the rigid load's own maximum plus the oscillation's recent amplitude
+    /// (with [`AMPLITUDE_MARGIN`] for the amplitude's sampling).
+    pub(super) fn unpassed_g(&self) -> Option<f64> {
+        let accel = &self.maxima[0];
+        let peak = accel.best?;
+        let (s_end, at_end) = accel.samples[1];
+        let (rigid_end, rigid_max) = self.rigid;
+        let passed = peak.s < s_end
+            && (rigid_end <= PEAK_PASSED_FRACTION * rigid_max
+                || peak.value
+                    > self.hot.rigid_peak() + AMPLITUDE_MARGIN * self.swing.0.max(self.swing.1));
+        (!passed).then_some(at_end / G0)
     }
 
     pub(super) fn record(&mut self, p: &ShellProblem) -> Record {

@@ -86,8 +86,18 @@ impl Model for Shell {
     fn name(&self) -> &'static str {
         self.formulation.model_name()
     }
+    /// Over each window of the study's solver settings in turn until the deceleration's
+    /// peak has passed (the thesis replica keeps its one window).
     fn run(&self, case: &Case) -> Result<Record, RunError> {
-        self.problem(case)?.record()
+        let mut p = self.problem(case)?;
+        if p.replica {
+            return p.record();
+        }
+        self.solver.windowed(|t_end| {
+            p.t_end = t_end;
+            let solution = p.solve()?;
+            Ok((solution.record, solution.unpassed_g))
+        })
     }
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
         self.problem(case)?.history(n).map(Some)
@@ -163,6 +173,9 @@ pub struct ReplicaRow {
 pub struct ShellSolution {
     /// The outputs.
     pub record: Record,
+    /// The c.g. deceleration at the window's end, g, when its peak had not passed there
+    /// (see [`PEAK_PASSED_FRACTION`](crate::PEAK_PASSED_FRACTION)); `None` when complete.
+    pub unpassed_g: Option<f64>,
     /// Integrator effort (steps, RHS evaluations).
     pub stats: Stats,
     /// Evaluations of one output on the dense output, spent locating peaks and zero crossings,

@@ -238,8 +238,10 @@ impl ShellProblem {
         let hot = Hot::new(self);
         let mut events = Events::new(&hot);
         let stats = self.integrate(&hot, |d, x| events.step(d, x))?;
+        let record = events.record(self);
         Ok(ShellSolution {
-            record: events.record(self),
+            record,
+            unpassed_g: events.unpassed_g(),
             stats,
             event_evals: events.evals,
         })
@@ -255,8 +257,10 @@ impl ShellProblem {
             events.step(d, x);
             steps.push(d.dense(|s, x| hot.rhs_s(s, x)));
         })?;
+        let record = events.record(self);
         let solution = ShellSolution {
-            record: events.record(self),
+            record,
+            unpassed_g: events.unpassed_g(),
             stats,
             event_evals: events.evals,
         };

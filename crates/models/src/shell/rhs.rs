@@ -152,6 +152,20 @@ impl Hot {
         self.v0 * self.v0 * dmu / (d * d * d)
     }
 
+    /// The rigid body's largest deceleration over the whole immersion of the shell (depth 0
+    /// to R), m/s^2: sampled, and refined by Brent's method about the largest sample.
+    pub(super) fn rigid_peak(&self) -> f64 {
+        let radius = self.radius;
+        const SAMPLES: usize = 64;
+        let y = |i: usize| radius * (i as f64 / SAMPLES as f64).powi(2);
+        let best = (1..=SAMPLES)
+            .max_by(|&a, &b| self.rigid_decel(y(a)).total_cmp(&self.rigid_decel(y(b))))
+            .expect("samples");
+        let (lo, hi) = (y(best - 1), y((best + 1).min(SAMPLES)));
+        let (_, peak) = crate::numeric::maximize(|y| self.rigid_decel(y), lo, hi, 1e-9 * radius);
+        peak.max(self.rigid_decel(y(best)))
+    }
+
     /// d/dt of the converged state [y1, j, delta, y_r].
     #[inline(always)]
     fn rhs_t(&self, x: &[f64; 4]) -> [f64; 4] {

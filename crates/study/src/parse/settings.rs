@@ -10,7 +10,7 @@ use splash_core::units::Quantity;
 use splash_models::surrogate::Surrogate;
 use splash_models::{
     DryFrequency, ModelInfo, RigidMethod, Settings, SettingsTable, ShellOptions, ShellStiffness,
-    SolverSettings, SphSettings,
+    SolverSettings, SphSettings, Window,
 };
 use toml::Value;
 
@@ -250,16 +250,46 @@ fn parse_solver(
     let field = |key: &str| table.as_ref().and_then(|t| t.get(key));
     if let Some(table) = &table {
         table.only(
-            &["t_end", "rtol", "method", "ode_rtol", "thesis_replica"],
+            &[
+                "t_end",
+                "t_max",
+                "rtol",
+                "method",
+                "ode_rtol",
+                "thesis_replica",
+            ],
             "",
         )?;
     }
+    // A study's t_end is the one window (a peak it cuts off is `truncated`); without one
+    // the window starts at the default and doubles, up to t_max, until each peak has passed.
     match field("t_end") {
         Some(f) => {
             solver.t_end_s =
-                parse_fixed(&f, &Quant::new("t_end", Quantity::Time, Bounds::Positive))?
+                parse_fixed(&f, &Quant::new("t_end", Quantity::Time, Bounds::Positive))?;
+            solver.window = Window::Fixed;
+            if let Some(f) = field("t_max") {
+                return Err(f.err(
+                    "t_max caps the automatic window, which t_end replaces: give one of them",
+                ));
+            }
         }
-        None => defaults.push(format!("solver.t_end = {} ms", solver.t_end_s * 1e3)),
+        None => {
+            let cap = field("t_max")
+                .map(|f| parse_fixed(&f, &Quant::new("t_max", Quantity::Time, Bounds::Positive)))
+                .transpose()?;
+            if let Some(cap) = cap {
+                solver.t_max_s = cap;
+                solver.t_end_s = solver.t_end_s.min(cap);
+            }
+            defaults.push(format!(
+                "solver.t_end = automatic ({} ms, doubled until each peak has passed)",
+                solver.t_end_s * 1e3
+            ));
+            if cap.is_none() {
+                defaults.push(format!("solver.t_max = {} ms", solver.t_max_s * 1e3));
+            }
+        }
     }
     match field("rtol") {
         Some(f) => {

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use splash_core::{Body, Case};
-use splash_models::{G0, RigidMethod, ShellOptions, SolverSettings, Water};
+use splash_models::{G0, RigidMethod, ShellOptions, SolverSettings, Water, Window};
 
 use crate::Study;
 
@@ -95,6 +95,7 @@ fn spec_example_parses() {
         study.settings().solver,
         SolverSettings {
             t_end_s: 0.015,
+            window: Window::Fixed,
             ..SolverSettings::default()
         }
     );
@@ -139,7 +140,7 @@ fn all_defaults_are_reported() {
     let meta: std::collections::HashMap<_, _> = study.metadata().into_iter().collect();
     assert_eq!(
         meta["splash.defaults"],
-        "seed = 0; solver.t_end = 15 ms; solver.rtol = 1e-10; solver.method = converged; parameters.pitch = 0 deg; \
+        "seed = 0; solver.t_end = automatic (15 ms, doubled until each peak has passed); solver.t_max = 1000 ms; solver.rtol = 1e-10; solver.method = converged; parameters.pitch = 0 deg; \
          parameters.damping = 0; parameters.vm_constant = pi/2 = 1.5707963267948966; water.density = 1000 kg/m^3; \
          water.sound_speed = 1480 m/s"
     );
