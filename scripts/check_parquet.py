@@ -86,7 +86,7 @@ def main():
         fail("polars and pandas disagree on nulls")
 
     summary = pd.read_parquet(summary_path)
-    need = ["model", "output", "n", "n_failed", "mean", "std", "min", "max", "p05", "p50", "p95", "p99",
+    need = ["model", "output", "n", "n_ok", "n_invalid", "n_diverged", "n_failed", "n_truncated", "mean", "std", "min", "max", "p05", "p50", "p95", "p99",
             "exceed_limit_g", "exceed_p", "exceed_p_lo", "exceed_p_hi"]
     missing = [c for c in need if c not in summary.columns]
     if missing:
@@ -98,6 +98,9 @@ def main():
         row = row.iloc[0]
         if int(row["n"]) != len(g):
             fail(f"summary n {row['n']} != {len(g)} ok runs of {model}")
+        for status, count in df[df["model"] == model]["status"].value_counts().items():
+            if int(row[f"n_{status}"]) != count:
+                fail(f"summary n_{status} {row[f'n_{status}']} != {count} {status} runs of {model}")
         if abs(row["mean"] - g["peak_g"].mean()) > 1e-9 * abs(g["peak_g"].mean()):
             fail(f"summary mean {row['mean']} != pandas {g['peak_g'].mean()}")
         if row["max"] != g["peak_g"].max() or row["min"] != g["peak_g"].min():

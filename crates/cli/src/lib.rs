@@ -269,8 +269,16 @@ fn check(study: &Study) {
         println!("  varied     {}", varied.join(", "));
     }
     println!("  runs       {}", n.saturating_mul(m));
+    // Models that share a window are listed together.
+    let mut windows: Vec<(Vec<&str>, String)> = Vec::new();
     for (model, window) in study.windows() {
-        println!("  window     {model}: {window}");
+        match windows.iter_mut().find(|(_, w)| *w == window) {
+            Some((models, _)) => models.push(model),
+            None => windows.push((vec![model], window)),
+        }
+    }
+    for (models, window) in windows {
+        println!("  window     {}: {window}", models.join(", "));
     }
     if let Some(layout) = study.saltelli() {
         println!(

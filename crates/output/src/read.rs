@@ -14,7 +14,12 @@ use arrow_schema::{DataType, SchemaRef};
 use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::{ParquetRecordBatchReader, ParquetRecordBatchReaderBuilder};
 
+use splash_core::Status;
+
 use crate::{Column, OutputError};
+
+/// Statuses a run can have.
+pub(crate) const N_STATUSES: usize = Status::ALL.len();
 
 /// Rows per batch: large enough that per-batch overhead vanishes, small enough that a batch
 /// of one column is half a megabyte.
@@ -195,7 +200,7 @@ impl<'a> Columns<'a> {
     pub(crate) fn models_and_statuses(&self) -> Result<Statuses, OutputError> {
         let reader = self.reader(&["model", "status"], Some(&DataType::Utf8))?;
         let mut models: Vec<String> = Vec::new();
-        let mut n_failed: Vec<u64> = Vec::new();
+        let mut by_status: Vec<[u64; N_STATUSES]> = Vec::new();
         let mut codes: Vec<u16> = Vec::new();
         for batch in self.batches(reader) {
             let batch = batch?;
@@ -216,7 +221,7 @@ impl<'a> Columns<'a> {
                     Some(m) => m,
                     None if models.len() < NOT_OK as usize => {
                         models.push(name.to_string());
-                        n_failed.push(0);
+                        by_status.push([0; N_STATUSES]);
                         models.len() - 1
                     }
                     None => {
@@ -227,18 +232,25 @@ impl<'a> Columns<'a> {
                         ));
                     }
                 };
-                if status.value(i) == "ok" {
-                    codes.push(m as u16);
-                } else {
-                    n_failed[m] += 1;
-                    codes.push(NOT_OK);
-                }
+                let Some(st) = Status::from_name(status.value(i)) else {
+                    return Err(OutputError::schema(
+                        self.path,
+                        "status",
+                        format!(
+                            "unknown status {:?} in run {}",
+                            status.value(i),
+                            codes.len()
+                        ),
+                    ));
+                };
+                by_status[m][st as usize] += 1;
+                codes.push(if st == Status::Ok { m as u16 } else { NOT_OK });
             }
         }
         Ok(Statuses {
             models,
             codes,
-            n_failed,
+            by_status,
         })
     }
 
@@ -283,8 +295,8 @@ pub(crate) struct Statuses {
     pub(crate) models: Vec<String>,
     /// Per run: the model's index in `models` if the run is ok, else `NOT_OK`.
     pub(crate) codes: Vec<u16>,
-    /// Per model: runs whose status is not ok.
-    pub(crate) n_failed: Vec<u64>,
+    /// Per model: its runs of each status, in `Status::ALL` order.
+    pub(crate) by_status: Vec<[u64; N_STATUSES]>,
 }
 
 /// Read the named columns of a Parquet file (any row count, in file order). An unknown name

@@ -44,9 +44,10 @@ pub struct SummaryOptions {
 /// - `model`, `output` (Utf8);
 /// - `n` (UInt64): ok runs of the model with a non-null value of the output — every statistic
 ///   is over these values;
-/// - `n_failed` (UInt64): runs of the model whose status is not `ok` (invalid, diverged,
-///   failed); they are counted here and excluded from everything else, never turned into
-///   numbers;
+/// - `n_ok`, `n_invalid`, `n_diverged`, `n_failed`, `n_truncated` (UInt64, one per status
+///   in `Status::ALL` order): the model's runs of each status. Every statistic, the
+///   exceedance included, is over ok runs only; the others are counted here, never turned
+///   into numbers;
 /// - `mean`, `std` (sample standard deviation, divisor n - 1; null when n < 2), `min`, `max`;
 /// - `p05`, `p50`, `p95`, `p99`: statrs' `OrderStatistics::quantile`, which is Hyndman & Fan's
 ///   (1996) definition 8 (R's `type = 8`, "approximately median-unbiased"): with sorted values
@@ -88,7 +89,7 @@ pub fn write_summary(
     let Statuses {
         models,
         codes,
-        n_failed,
+        by_status,
     } = runs_table.models_and_statuses()?;
 
     // stats[m][j]: model m, output j; None where the model has no value of the output.
@@ -114,7 +115,7 @@ pub fn write_summary(
     for (m, model) in models.iter().enumerate() {
         for (j, s) in stats[m].iter().enumerate() {
             if let Some(s) = s {
-                rows.push(model, Output::ALL[j].column(), n_failed[m], s);
+                rows.push(model, Output::ALL[j].column(), by_status[m], s);
             }
         }
     }
@@ -132,8 +133,10 @@ pub fn write_summary(
         ),
         (
             "exceedance",
-            "exceed_p = P(peak_g > exceed_limit_g) over ok runs; \
-             [exceed_p_lo, exceed_p_hi] = 95 % Wilson score interval"
+            "exceed_p = P(peak_g > exceed_limit_g) over the model's ok runs with a peak_g (n of \
+             them); runs of every other status (n_invalid, n_diverged, n_failed, n_truncated) \
+             are not counted, neither as exceeding nor as not; [exceed_p_lo, exceed_p_hi] = \
+             95 % Wilson score interval"
                 .into(),
         ),
     ];

@@ -7,8 +7,16 @@ use std::sync::Arc;
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
 
+use splash_core::Status;
+
 use super::stats::{Exceedance, Stats};
+use crate::read::N_STATUSES;
 use crate::{OutputError, SUMMARY_FILE};
+
+/// The summary's count of a model's runs of status `st`: `n_ok`, `n_invalid`, ...
+pub(super) fn status_column(st: Status) -> String {
+    format!("n_{}", st.as_str())
+}
 
 /// The summary's columns, accumulated row by row (the table is small: models x 16 rows).
 #[derive(Default)]
@@ -16,7 +24,7 @@ pub(super) struct SummaryRows {
     model: Vec<String>,
     output: Vec<&'static str>,
     n: Vec<u64>,
-    n_failed: Vec<u64>,
+    by_status: Vec<[u64; N_STATUSES]>,
     mean: Vec<f64>,
     std: Vec<Option<f64>>,
     min: Vec<f64>,
@@ -27,11 +35,17 @@ pub(super) struct SummaryRows {
 }
 
 impl SummaryRows {
-    pub(super) fn push(&mut self, model: &str, output: &'static str, n_failed: u64, s: &Stats) {
+    pub(super) fn push(
+        &mut self,
+        model: &str,
+        output: &'static str,
+        by_status: [u64; N_STATUSES],
+        s: &Stats,
+    ) {
         self.model.push(model.to_string());
         self.output.push(output);
         self.n.push(s.n);
-        self.n_failed.push(n_failed);
+        self.by_status.push(by_status);
         self.mean.push(s.mean);
         self.std.push(s.std);
         self.min.push(s.min);
@@ -47,11 +61,13 @@ impl SummaryRows {
 
     fn batch(self, metadata: arrow_schema::Metadata) -> Result<RecordBatch, OutputError> {
         let f = |name: &str, nullable| Field::new(name, DataType::Float64, nullable);
-        let schema = Schema::new(vec![
+        let mut fields = vec![
             Field::new("model", DataType::Utf8, false),
             Field::new("output", DataType::Utf8, false),
             Field::new("n", DataType::UInt64, false),
-            Field::new("n_failed", DataType::UInt64, false),
+        ];
+        fields.extend(Status::ALL.map(|st| Field::new(status_column(st), DataType::UInt64, false)));
+        fields.extend([
             f("mean", false),
             f("std", true),
             f("min", false),
@@ -72,8 +88,8 @@ impl SummaryRows {
             f("exceed_p", true),
             f("exceed_p_lo", true),
             f("exceed_p_hi", true),
-        ])
-        .with_metadata(metadata);
+        ]);
+        let schema = Schema::new(fields).with_metadata(metadata);
         let exc = |g: fn(&Exceedance) -> f64| -> ArrayRef {
             Arc::new(
                 self.exceedance
@@ -92,11 +108,16 @@ impl SummaryRows {
                     .collect::<Float64Array>(),
             )
         };
-        let columns: Vec<ArrayRef> = vec![
+        let mut columns: Vec<ArrayRef> = vec![
             Arc::new(StringArray::from_iter_values(&self.model)),
             Arc::new(StringArray::from_iter_values(&self.output)),
             Arc::new(UInt64Array::from(self.n.clone())),
-            Arc::new(UInt64Array::from(self.n_failed.clone())),
+        ];
+        for k in 0..N_STATUSES {
+            let counts: Vec<u64> = self.by_status.iter().map(|c| c[k]).collect();
+            columns.push(Arc::new(UInt64Array::from(counts)));
+        }
+        columns.extend([
             f64s(self.mean.clone()),
             Arc::new(Float64Array::from(self.std.clone())),
             f64s(self.min.clone()),
@@ -117,7 +138,7 @@ impl SummaryRows {
             exc(|e| e.p),
             exc(|e| e.lo),
             exc(|e| e.hi),
-        ];
+        ]);
         let target = PathBuf::from(SUMMARY_FILE);
         RecordBatch::try_new(Arc::new(schema), columns).map_err(|e| OutputError::arrow(&target, e))
     }

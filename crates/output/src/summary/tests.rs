@@ -111,8 +111,8 @@ fn type8(sorted: &[f64], tau: f64) -> f64 {
     lo + (h - j) * (sorted[j as usize] - lo)
 }
 
-/// peak_g = 1..=100 for one model (shuffled, in chunks), plus failed and invalid runs that
-/// must be counted in n_failed and kept out of every number: mean 50.5, sample std
+/// peak_g = 1..=100 for one model (shuffled, in chunks), plus failed, diverged and truncated
+/// runs that must be counted by status and kept out of every number: mean 50.5, sample std
 /// sqrt(100*101/12) = 29.011, min 1, max 100, and the type-8 quantiles, p50 = 50.5 and
 /// p05 = 5.35 exactly. With a 90 g limit, 10 of 100 exceed: p = 0.1, and the Wilson
 /// bounds from the formula by hand.
@@ -143,7 +143,8 @@ fn known_data_moments_quantiles_exceedance() {
             };
             rows.push(row(id, 0, Status::Failed, bad));
             rows.push(row(id + 1, 0, Status::Diverged, Record::default()));
-            id += 2;
+            rows.push(row(id + 2, 0, Status::Truncated, Record::default()));
+            id += 3;
         }
     }
     let path = summarise(dir.path(), &rows, &["rigid-vk"], Some(90.0));
@@ -158,8 +159,13 @@ fn known_data_moments_quantiles_exceedance() {
     );
     let m = "rigid-vk";
     assert_eq!(s.u(m, "peak_g", "n"), 100);
-    assert_eq!(s.u(m, "peak_g", "n_failed"), 10);
-    assert_eq!(s.u(m, "t_peak_s", "n_failed"), 10);
+    for out in ["peak_g", "t_peak_s"] {
+        assert_eq!(s.u(m, out, "n_ok"), 100);
+        assert_eq!(s.u(m, out, "n_failed"), 5);
+        assert_eq!(s.u(m, out, "n_diverged"), 5);
+        assert_eq!(s.u(m, out, "n_truncated"), 5);
+        assert_eq!(s.u(m, out, "n_invalid"), 0);
+    }
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
     assert!(close(s.f(m, "peak_g", "mean").unwrap(), 50.5));
     assert!(close(
@@ -338,10 +344,11 @@ fn agrees_with_direct_computation() {
     let s = Summary::read(&write_summary(&runs, &SummaryOptions::default(), vec![]).unwrap());
     let mut expected_keys = Vec::new();
     for (m, name) in ["a", "b"].iter().enumerate() {
-        let n_failed = rows
-            .iter()
-            .filter(|r| r.model == m as u32 && r.status != Status::Ok)
-            .count() as u64;
+        let count = |st: Status| {
+            rows.iter()
+                .filter(|r| r.model == m as u32 && r.status == st)
+                .count() as u64
+        };
         for (j, out) in Output::ALL.map(Output::column).iter().enumerate() {
             let v: Vec<f64> = rows
                 .iter()
@@ -353,7 +360,9 @@ fn agrees_with_direct_computation() {
             }
             expected_keys.push((name.to_string(), out.to_string()));
             assert_eq!(s.u(name, out, "n"), v.len() as u64);
-            assert_eq!(s.u(name, out, "n_failed"), n_failed);
+            for st in Status::ALL {
+                assert_eq!(s.u(name, out, &format!("n_{st}")), count(st), "{st}");
+            }
             let mean = v.iter().sum::<f64>() / v.len() as f64;
             assert!((s.f(name, out, "mean").unwrap() - mean).abs() <= 1e-9 * mean.abs());
             let max = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
@@ -403,7 +412,11 @@ fn column_order() {
         "model",
         "output",
         "n",
+        "n_ok",
+        "n_invalid",
+        "n_diverged",
         "n_failed",
+        "n_truncated",
         "mean",
         "std",
         "min",

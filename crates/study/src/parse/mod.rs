@@ -99,7 +99,7 @@ pub(crate) fn parse(
     let models = Models::build(&top.models, &settings)
         .map_err(|e| StudyError::at(&KeyPath::root().key("models"), e))?;
 
-    Ok(Study {
+    let mut study = Study {
         name: top.name,
         description: top.description,
         text: text.to_owned(),
@@ -113,8 +113,54 @@ pub(crate) fn parse(
         defaults,
         notes,
         list_file,
-    })
+    };
+    let coverage = surrogate_coverage(&study);
+    study.notes.extend(coverage);
+    Ok(study)
 }
+
+/// Design points (of up to [`COVERAGE_SAMPLE`] evenly spaced) outside the training box of
+/// the study's surrogate, said up front: their runs will be `invalid`, and the summary's
+/// exceedance describes the others only.
+fn surrogate_coverage(study: &Study) -> Option<String> {
+    let fit = study.settings.surrogate.as_ref()?;
+    let readers: Vec<&str> = study
+        .models()
+        .iter()
+        .filter(|n| splash_registry::find(n).is_some_and(|m| m.reads(SettingsTable::Surrogate)))
+        .map(String::as_str)
+        .collect();
+    if readers.is_empty() {
+        return None;
+    }
+    let n = study.n_points();
+    let sample = n.min(COVERAGE_SAMPLE);
+    let mut outside = 0u64;
+    let mut example = None;
+    for k in 0..sample {
+        let i = (k as u128 * n as u128 / sample as u128) as u64;
+        if let Err(e) = fit.factors(&study.point(i)) {
+            outside += 1;
+            example.get_or_insert(format!("point {i}: {e}"));
+        }
+    }
+    let example = example?;
+    let points = if sample < n {
+        "sampled design points"
+    } else {
+        "design points"
+    };
+    Some(format!(
+        "{outside} of {sample} {points} ({:.1} %) are outside the training box of {}'s \
+         surrogate (e.g. {example}): those runs will be invalid, counted in the summary's \
+         n_invalid and left out of its exceedance",
+        100.0 * outside as f64 / sample as f64,
+        readers.join(" and ")
+    ))
+}
+
+/// Points `splash check` looks at for the surrogate's coverage.
+const COVERAGE_SAMPLE: u64 = 4096;
 
 /// Models whose needed inputs live in a table the study does not have (the shell material of
 /// a shell model): every run of them would be `invalid`, an overnight sweep of nothing but
