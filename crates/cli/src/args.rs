@@ -28,6 +28,10 @@ pub(crate) enum Command {
     Merge {
         /// The study's output directory, <out>/<name>.
         dir: PathBuf,
+        /// Print the report as one JSON object (runs by status, files, the headline per
+        /// model) instead of the table.
+        #[arg(long)]
+        json: bool,
     },
     /// Parse and validate a study and print its design size; runs nothing.
     Check {
@@ -166,6 +170,11 @@ pub(crate) struct RunArgs {
     /// run is refused. Over a complete result of the same study, compute it again.
     #[arg(long, conflicts_with_all = ["resume", "shard"])]
     pub(crate) force: bool,
+    /// Print the report as one JSON object (runs by status, rate, files, and per model the
+    /// peak_g quantiles, the exceedance with its interval, the smallest buckling margin, and
+    /// the leading Sobol indices) instead of the table.
+    #[arg(long, conflicts_with = "shard")]
+    pub(crate) json: bool,
     /// Grow the design (sobol, saltelli, mc, or lhs with batch) in doublings until the 95 %
     /// interval of every model's P(peak_g > g_limit) has a half-width below H, or
     /// --max-points is reached; then run the grown study as usual.

@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 mod args;
 mod envelope;
+mod headline;
 mod history;
 mod merge;
 mod plot;
@@ -66,7 +67,7 @@ fn dispatch(command: Command) -> Result<i32> {
             Ok(EXIT_OK)
         }
         Command::Run(args) => run_command(args),
-        Command::Merge { dir } => Ok(reported(crate::merge::merge(&dir))),
+        Command::Merge { dir, json } => Ok(reported(crate::merge::merge(&dir, json))),
         Command::Envelope {
             study,
             limit_g,
@@ -163,7 +164,7 @@ fn run_command(args: RunArgs) -> Result<i32> {
     }
     let outcome = match args.shard {
         Some(k) => sweep::run_shard(&study, &args.study, &args.out, k, &opts, progress),
-        None => run(&study, &args.out, &opts, args.force, progress),
+        None => run(&study, &args, &opts),
     };
     Ok(outcome.unwrap_or_else(|e| {
         eprintln!("error: {e:#}");
@@ -293,9 +294,13 @@ fn check(study: &Study) {
     }
 }
 
-fn run(study: &Study, out: &Path, opts: &RunOptions, force: bool, progress: bool) -> Result<i32> {
-    let report = sweep::run_whole(study, out, opts, force, progress)?;
-    report.print(study);
+fn run(study: &Study, args: &RunArgs, opts: &RunOptions) -> Result<i32> {
+    let report = sweep::run_whole(study, &args.out, opts, args.force, !args.quiet)?;
+    if args.json {
+        report.print_json(study)?;
+    } else {
+        report.print(study);
+    }
     Ok(if report.tally.not_ok() > 0 {
         EXIT_RUNS_FAILED
     } else {
@@ -308,6 +313,8 @@ fn run(study: &Study, out: &Path, opts: &RunOptions, force: bool, progress: bool
 pub struct RunReport {
     /// Counts per status.
     pub tally: Tally,
+    /// Runs computed by this process (not kept from an interrupted run or a complete result).
+    pub computed: u64,
     /// Wall time, s.
     pub seconds: f64,
     /// Worker threads used.
@@ -422,12 +429,26 @@ impl RunReport {
 
     fn print(&self, study: &Study) {
         let (tally, secs) = (&self.tally, self.seconds);
+        let rate = if self.computed == 0 {
+            "nothing computed: the result was complete".to_owned()
+        } else if (self.computed as f64) < secs {
+            format!(
+                "{} computed, {:.2} s per run",
+                self.computed,
+                secs / self.computed as f64
+            )
+        } else {
+            format!(
+                "{} computed, {:.0} runs/s",
+                self.computed,
+                self.computed as f64 / secs.max(1e-9)
+            )
+        };
         println!(
-            "study {}: {} runs in {secs:.2} s on {} threads ({:.0} runs/s)",
+            "study {}: {} runs in {secs:.2} s on {} threads ({rate})",
             study.name(),
             tally.runs,
             self.threads,
-            tally.runs as f64 / secs.max(1e-9)
         );
         print_status(tally);
         self.print_files();
@@ -437,5 +458,44 @@ impl RunReport {
                 tally.not_ok()
             );
         }
+        self.print_headline();
+    }
+
+    /// The headline table, read back from the summary (a summary that cannot be read is
+    /// said, not fatal: the tables are written).
+    fn print_headline(&self) {
+        match headline::Headline::read(&self.summary, self.sobol.as_deref()) {
+            Ok(h) => h.lines().iter().for_each(|l| println!("{l}")),
+            Err(e) => eprintln!("warning: no headline: {e:#}"),
+        }
+    }
+
+    /// The report as one JSON object (`--json`).
+    fn print_json(&self, study: &Study) -> Result<()> {
+        let h = headline::Headline::read(&self.summary, self.sobol.as_deref())?;
+        let status: serde_json::Map<String, serde_json::Value> = Status::ALL
+            .iter()
+            .zip(self.tally.by_status)
+            .map(|(s, n)| (s.as_str().to_owned(), n.into()))
+            .collect();
+        let mut v = serde_json::json!({
+            "study": study.name(),
+            "runs": self.tally.runs,
+            "computed": self.computed,
+            "seconds": self.seconds,
+            "threads": self.threads,
+            "status": status,
+            "files": {
+                "runs": self.runs,
+                "summary": self.summary,
+                "figure": self.figure,
+                "sobol": self.sobol,
+            },
+        });
+        if let (Some(obj), serde_json::Value::Object(more)) = (v.as_object_mut(), h.json()) {
+            obj.extend(more);
+        }
+        println!("{v}");
+        Ok(())
     }
 }

@@ -17,7 +17,7 @@ use std::time::Instant;
 
 /// Runs `splash merge DIR`; returns the exit code (0 merged and every run ok, 1 some runs not
 /// ok or shards missing or unusable, 2 not a sharded sweep). Errors are failures to write.
-pub fn merge(dir: &Path) -> Result<i32> {
+pub fn merge(dir: &Path, json: bool) -> Result<i32> {
     let started = Instant::now();
     let (manifest, study) = match sweep_of(dir)? {
         Ok(sweep) => sweep,
@@ -61,6 +61,7 @@ pub fn merge(dir: &Path) -> Result<i32> {
         crate::summarize(&study, &done.table, summary_metadata(&done.metadata))?;
     let report = crate::RunReport {
         tally: done.tally,
+        computed: 0,
         seconds: started.elapsed().as_secs_f64(),
         threads: 1,
         runs: done.table,
@@ -68,15 +69,20 @@ pub fn merge(dir: &Path) -> Result<i32> {
         figure,
         sobol,
     };
-    println!(
-        "study {}: merged {} shards, {} runs, in {:.2} s",
-        study.name(),
-        manifest.shards,
-        done.tally.runs,
-        report.seconds
-    );
-    crate::print_status(&done.tally);
-    report.print_files();
+    if json {
+        report.print_json(&study)?;
+    } else {
+        println!(
+            "study {}: merged {} shards, {} runs, in {:.2} s",
+            study.name(),
+            manifest.shards,
+            done.tally.runs,
+            report.seconds
+        );
+        crate::print_status(&done.tally);
+        report.print_files();
+        report.print_headline();
+    }
     Ok(if done.tally.not_ok() > 0 {
         crate::EXIT_RUNS_FAILED
     } else {

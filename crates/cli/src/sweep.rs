@@ -135,6 +135,7 @@ pub fn run_whole(
         crate::summarize(study, &done.table, summary_metadata(&done.metadata))?;
     Ok(crate::RunReport {
         tally: done.tally,
+        computed: done.tally.runs - done.kept,
         seconds: started.elapsed().as_secs_f64(),
         threads: done.threads,
         runs: done.table,

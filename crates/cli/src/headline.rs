@@ -1,0 +1,238 @@
+//! The answer on the screen: after `splash run`, `merge` or a resume, a headline table per
+//! model read back from summary.parquet (and sobol.parquet): runs by status, peak_g
+//! quantiles, the exceedance of the g limit with its interval, the worst buckling margin
+//! where a shell model ran, and the leading Sobol indices; `--json` gives the same as one
+//! JSON object.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use serde_json::{Value, json};
+use splash_core::Status;
+use splash_output::{Column, read_columns};
+
+/// What the headline says of one model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelHeadline {
+    /// The model.
+    pub model: String,
+    /// Its runs of each status, in `Status::ALL` order.
+    pub by_status: Vec<(Status, u64)>,
+    /// peak_g over the ok runs: p50, p95, p99, max (g0).
+    pub peak_g: Option<[f64; 4]>,
+    /// P(peak_g > limit) over the ok runs, with its 95 % interval: (limit, p, lo, hi).
+    pub exceedance: Option<[f64; 4]>,
+    /// The smallest buckling margin over the ok runs (negative: the shell buckles).
+    pub min_buckling_margin: Option<f64>,
+}
+
+/// One Sobol index row of peak_g: (model, input, S1, S1 lo, S1 hi, ST, ST lo, ST hi).
+pub type SobolLine = (String, String, [f64; 6]);
+
+/// The headline of a finished study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Headline {
+    /// Per model, in the summary's order.
+    pub models: Vec<ModelHeadline>,
+    /// The leading (largest total) indices of peak_g per model, for a Saltelli design.
+    pub sobol: Vec<SobolLine>,
+}
+
+/// Sobol indices shown per model.
+const LEADING: usize = 3;
+
+impl Headline {
+    /// Read from the summary and, if there is one, the Sobol table.
+    pub fn read(summary: &Path, sobol: Option<&Path>) -> Result<Headline> {
+        let mut names = vec!["model", "output", "p50", "p95", "p99", "max", "min"];
+        let counts: Vec<String> = Status::ALL.iter().map(|s| format!("n_{s}")).collect();
+        names.extend(counts.iter().map(String::as_str));
+        names.extend(["exceed_limit_g", "exceed_p", "exceed_p_lo", "exceed_p_hi"]);
+        let cols = read_columns(summary, &names)
+            .with_context(|| format!("reading {}", summary.display()))?;
+        let col = |name: &str| &cols[names.iter().position(|n| *n == name).expect("asked")];
+        let (model, output) = (col("model").as_text(), col("output").as_text());
+        let f = |name: &str, i: usize| match col(name) {
+            Column::F64(v) => v[i],
+            _ => None,
+        };
+        let u = |name: &str, i: usize| match col(name) {
+            Column::U64(v) => v[i],
+            _ => 0,
+        };
+        let mut models: Vec<ModelHeadline> = Vec::new();
+        for i in 0..model.len() {
+            if models.last().is_none_or(|m| m.model != model[i]) {
+                models.push(ModelHeadline {
+                    model: model[i].clone(),
+                    by_status: Status::ALL.map(|s| (s, u(&format!("n_{s}"), i))).to_vec(),
+                    peak_g: None,
+                    exceedance: None,
+                    min_buckling_margin: None,
+                });
+            }
+            let m = models.last_mut().expect("pushed");
+            match output[i].as_str() {
+                "peak_g" => {
+                    m.peak_g =
+                        (|| Some([f("p50", i)?, f("p95", i)?, f("p99", i)?, f("max", i)?]))();
+                    m.exceedance = (|| {
+                        Some([
+                            f("exceed_limit_g", i)?,
+                            f("exceed_p", i)?,
+                            f("exceed_p_lo", i)?,
+                            f("exceed_p_hi", i)?,
+                        ])
+                    })();
+                }
+                "buckling_margin" => m.min_buckling_margin = f("min", i),
+                _ => {}
+            }
+        }
+        let sobol = match sobol {
+            Some(path) => leading_indices(path)?,
+            None => Vec::new(),
+        };
+        Ok(Headline { models, sobol })
+    }
+
+    /// The table, a line each.
+    pub fn lines(&self) -> Vec<String> {
+        let mut out = vec![format!(
+            "  {:<16} {:>9}  {:>8} {:>8} {:>8} {:>8}  {}",
+            "model", "ok", "p50 g", "p95 g", "p99 g", "max g", "P(peak_g > limit) [95 % CI]"
+        )];
+        for m in &self.models {
+            let ok = m.by_status[0].1;
+            let q = |k: usize| m.peak_g.map_or("-".to_owned(), |p| format!("{:.3}", p[k]));
+            let exc = m.exceedance.map_or("-".to_owned(), |[l, p, lo, hi]| {
+                format!("{p:.4} [{lo:.4}, {hi:.4}] over {l} g")
+            });
+            out.push(format!(
+                "  {:<16} {:>9}  {:>8} {:>8} {:>8} {:>8}  {exc}",
+                m.model,
+                ok,
+                q(0),
+                q(1),
+                q(2),
+                q(3)
+            ));
+            let others: Vec<String> = m.by_status[1..]
+                .iter()
+                .filter(|(_, n)| *n > 0)
+                .map(|(s, n)| format!("{n} {s}"))
+                .collect();
+            if !others.is_empty() {
+                out.push(format!(
+                    "  {:<16} not ok: {} (left out of every number above)",
+                    "",
+                    others.join(", ")
+                ));
+            }
+            if let Some(b) = m.min_buckling_margin {
+                let verdict = if b < 0.0 { "buckles" } else { "holds" };
+                out.push(format!(
+                    "  {:<16} smallest buckling margin {b:.3} (p_cr / peak pressure - 1: the \
+                     worst shell {verdict})",
+                    ""
+                ));
+            }
+        }
+        for (model, input, [s1, s1_lo, s1_hi, st, st_lo, st_hi]) in &self.sobol {
+            out.push(format!(
+                "  sobol {model}: peak_g ~ {input}: S1 {s1:.3} [{s1_lo:.3}, {s1_hi:.3}], ST {st:.3} \
+                 [{st_lo:.3}, {st_hi:.3}]"
+            ));
+        }
+        out
+    }
+
+    /// The same as one JSON value.
+    pub fn json(&self) -> Value {
+        let models: Vec<Value> = self
+            .models
+            .iter()
+            .map(|m| {
+                let status: serde_json::Map<String, Value> = m
+                    .by_status
+                    .iter()
+                    .map(|(s, n)| (s.as_str().to_owned(), json!(n)))
+                    .collect();
+                json!({
+                    "model": m.model,
+                    "runs_by_status": status,
+                    "peak_g": m.peak_g.map(|[p50, p95, p99, max]| json!({
+                        "p50": p50, "p95": p95, "p99": p99, "max": max
+                    })),
+                    "exceedance": m.exceedance.map(|[limit, p, lo, hi]| json!({
+                        "limit_g": limit, "p": p, "lo": lo, "hi": hi, "over": "ok runs"
+                    })),
+                    "min_buckling_margin": m.min_buckling_margin,
+                })
+            })
+            .collect();
+        let sobol: Vec<Value> = self
+            .sobol
+            .iter()
+            .map(|(model, input, [s1, s1_lo, s1_hi, st, st_lo, st_hi])| {
+                json!({
+                    "model": model, "output": "peak_g", "input": input,
+                    "s1": s1, "s1_lo": s1_lo, "s1_hi": s1_hi,
+                    "st": st, "st_lo": st_lo, "st_hi": st_hi,
+                })
+            })
+            .collect();
+        json!({ "models": models, "sobol": sobol })
+    }
+}
+
+/// The [`LEADING`] inputs of largest total index of each model's peak_g.
+fn leading_indices(path: &Path) -> Result<Vec<SobolLine>> {
+    let names = [
+        "model", "output", "input", "s1", "s1_lo", "s1_hi", "st", "st_lo", "st_hi",
+    ];
+    let cols = read_columns(path, &names).with_context(|| format!("reading {}", path.display()))?;
+    let (model, output, input) = (cols[0].as_text(), cols[1].as_text(), cols[2].as_text());
+    let value = |k: usize, i: usize| match &cols[k] {
+        Column::F64(v) => v[i].unwrap_or(f64::NAN),
+        _ => f64::NAN,
+    };
+    let mut rows: Vec<SobolLine> = (0..model.len())
+        .filter(|&i| output[i] == "peak_g")
+        .map(|i| {
+            (
+                model[i].clone(),
+                input[i].clone(),
+                [3, 4, 5, 6, 7, 8].map(|k| value(k, i)),
+            )
+        })
+        .collect();
+    // Stable: within a model, by total index, largest first.
+    let order: Vec<String> = rows
+        .iter()
+        .map(|r| r.0.clone())
+        .fold(Vec::new(), |mut v, m| {
+            if !v.contains(&m) {
+                v.push(m);
+            }
+            v
+        });
+    rows.sort_by(|a, b| {
+        let pa = order.iter().position(|m| *m == a.0);
+        let pb = order.iter().position(|m| *m == b.0);
+        pa.cmp(&pb).then(b.2[3].total_cmp(&a.2[3]))
+    });
+    let mut taken: Vec<(String, usize)> = Vec::new();
+    rows.retain(|r| {
+        let k = match taken.iter_mut().find(|(m, _)| *m == r.0) {
+            Some((_, k)) => k,
+            None => {
+                taken.push((r.0.clone(), 0));
+                &mut taken.last_mut().expect("pushed").1
+            }
+        };
+        *k += 1;
+        *k <= LEADING
+    });
+    Ok(rows)
+}

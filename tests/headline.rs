@@ -1,0 +1,85 @@
+//! The answer on the screen: `splash run` ends with a headline per model read back from its
+//! summary, `--json` gives the same for scripts, and the rate counts only the runs this
+//! process computed.
+
+mod common;
+use common::{root, scratch, splash, text};
+
+fn run(study: &str, out: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let path = root().join("studies").join(study);
+    let mut args = vec![
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    splash(&args)
+}
+
+#[test]
+fn a_run_ends_with_each_models_quantiles_and_exceedance() {
+    let dir = scratch("headline-table");
+    let o = run("bingman-table-viii.toml", &dir, &[]);
+    let said = text(&o);
+    assert_eq!(o.status.code(), Some(0), "{said}");
+    assert!(said.contains("P(peak_g > limit) [95 % CI]"), "{said}");
+    for model in ["rigid-vk", "rigid-wagner"] {
+        let line = said
+            .lines()
+            .find(|l| l.trim_start().starts_with(model) && l.contains(" g"))
+            .unwrap_or_else(|| panic!("no headline line for {model}: {said}"));
+        assert!(
+            line.split_whitespace().nth(1) == Some("8"),
+            "8 ok runs: {line}"
+        );
+    }
+    assert!(said.contains("(16 computed,"), "{said}");
+    // Again: the result is complete, nothing is computed, and the rate says so.
+    let again = text(&run("bingman-table-viii.toml", &dir, &[]));
+    assert!(
+        again.contains("nothing computed: the result was complete"),
+        "{again}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn json_gives_the_same_numbers_as_one_object() {
+    let dir = scratch("headline-json");
+    let o = run("sobol-rigid.toml", &dir, &["--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let v: serde_json::Value =
+        serde_json::from_slice(&o.stdout).expect("stdout is one JSON object");
+    assert_eq!(v["study"], "sobol-rigid");
+    assert_eq!(v["status"]["ok"], v["runs"]);
+    let m = &v["models"][0];
+    assert_eq!(m["model"], "rigid-vk");
+    let (p, lo, hi) = (
+        m["exceedance"]["p"].as_f64().unwrap(),
+        m["exceedance"]["lo"].as_f64().unwrap(),
+        m["exceedance"]["hi"].as_f64().unwrap(),
+    );
+    assert!(lo <= p && p <= hi, "{m}");
+    let p50 = m["peak_g"]["p50"].as_f64().unwrap();
+    assert!(p50 > 0.0 && p50 <= m["peak_g"]["max"].as_f64().unwrap());
+    // The summary says the same.
+    let summary = dir.join("sobol-rigid/summary.parquet");
+    let cols = splash_output::read_columns(&summary, &["output", "exceed_p"]).unwrap();
+    let i = cols[0]
+        .as_text()
+        .iter()
+        .position(|o| o == "peak_g")
+        .unwrap();
+    match &cols[1] {
+        splash_output::Column::F64(e) => assert_eq!(e[i], Some(p)),
+        c => panic!("{c:?}"),
+    }
+    let sobol = v["sobol"].as_array().unwrap();
+    assert_eq!(
+        sobol[0]["input"], "velocity_m_s",
+        "velocity leads: {sobol:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
