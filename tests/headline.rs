@@ -83,3 +83,41 @@ fn json_gives_the_same_numbers_as_one_object() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_batch_log_gets_plain_progress_lines() {
+    // stderr is a pipe here, as in a Slurm job's log: no bar, but a line every interval.
+    let dir = scratch("headline-progress");
+    let study = root().join("studies/shell-lhs-1e5.toml");
+    let text_of = std::fs::read_to_string(&study).unwrap();
+    let small = dir.join("shell-lhs.toml");
+    std::fs::write(
+        &small,
+        text_of.replace("samples = 100000", "samples = 20000"),
+    )
+    .unwrap();
+    let o = splash(&[
+        "run",
+        small.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--threads",
+        "1",
+        "--progress-every",
+        "0.01",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("progress: "))
+        .collect();
+    assert!(!lines.is_empty(), "no progress lines: {err}");
+    assert!(
+        lines[0].contains("/20000 runs (") && lines[0].contains("runs/s, ETA "),
+        "{}",
+        lines[0]
+    );
+    assert!(!err.contains('\r'), "no bar drawn into a log");
+    let _ = std::fs::remove_dir_all(&dir);
+}

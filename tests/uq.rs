@@ -242,7 +242,8 @@ fn until_ci_grows_a_sobol_study_until_the_interval_is_narrow_and_matches_a_plain
         digest(&out.join("until/runs.parquet")),
         digest(&dir.join("plain/until/runs.parquet"))
     );
-    // A budget below what the target needs stops there and says so.
+    // A budget below what the target needs stops there, says so, and exits 1: the runs are
+    // all ok, but the answer is not as precise as asked.
     let o = splash(&[
         "run",
         study.to_str().unwrap(),
@@ -255,10 +256,15 @@ fn until_ci_grows_a_sobol_study_until_the_interval_is_narrow_and_matches_a_plain
         "10000",
     ]);
     let said = String::from_utf8_lossy(&o.stdout).to_string();
-    assert!(o.status.success(), "{said}");
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(o.status.code(), Some(1), "{said}{err}");
     assert!(
         said.contains("stopped by the point budget at 8192 points"),
         "{said}"
+    );
+    assert!(
+        err.contains("until-ci: not converged") && err.contains("--max-points"),
+        "{err}"
     );
     // Without a g limit there is nothing to narrow: bad input.
     std::fs::write(&study, text(256).replace("g_limit = 21.0\n", "")).unwrap();

@@ -44,9 +44,9 @@ pub(crate) enum Command {
     Envelope {
         /// The study file (TOML).
         study: PathBuf,
-        /// The limit on peak_g, in g.
+        /// The limit on peak_g, in g (default: the study's g_limit).
         #[arg(long)]
-        limit_g: f64,
+        limit_g: Option<f64>,
         /// Output directory; results go to <out>/<study name>/.
         #[arg(long, default_value = "results")]
         out: PathBuf,
@@ -165,6 +165,10 @@ pub(crate) struct RunArgs {
     /// No progress bar; only the final report.
     #[arg(long)]
     pub(crate) quiet: bool,
+    /// When stderr is not a terminal (a batch job's log), a plain progress line (done/total,
+    /// rate, ETA) every this many seconds.
+    #[arg(long, value_name = "SECS", default_value_t = 30.0)]
+    pub(crate) progress_every: f64,
     /// Delete the results another study file left under <out>/<name>/ (every table, figure,
     /// shard and part Splash wrote there, nothing else) and run this one; without it such a
     /// run is refused. Over a complete result of the same study, compute it again.

@@ -138,10 +138,19 @@ fn reported(outcome: Result<i32>) -> i32 {
 /// `--until-ci`, then runs the whole study or one shard.
 fn run_command(args: RunArgs) -> Result<i32> {
     let opts = RunOptions {
-        threads: args.threads,
+        threads: threads_checked(args.threads)?,
         resume: args.resume,
     };
-    let progress = !args.quiet;
+    anyhow::ensure!(
+        args.progress_every.is_finite() && args.progress_every > 0.0,
+        "--progress-every {}: a number of seconds > 0, e.g. 30",
+        args.progress_every
+    );
+    let progress = sweep::Progress {
+        show: !args.quiet,
+        every: std::time::Duration::from_secs_f64(args.progress_every),
+    };
+    let mut unconverged = false;
     let mut study = load(&args.study)?;
     for note in study.notes() {
         eprintln!("note: {note}");
@@ -160,20 +169,39 @@ fn run_command(args: RunArgs) -> Result<i32> {
             args.shard.is_none(),
             "--until-ci decides the study's size, so it cannot run one --shard of it"
         );
-        study = grown(&study, h, args.max_points, args.threads)?;
+        let (g, stop) = grown(&study, h, args.max_points, opts.threads)?;
+        study = g;
+        unconverged = stop == until::Stop::Budget;
     }
     let outcome = match args.shard {
         Some(k) => sweep::run_shard(&study, &args.study, &args.out, k, &opts, progress),
-        None => run(&study, &args, &opts),
+        None => run(&study, &args, &opts, progress),
     };
-    Ok(outcome.unwrap_or_else(|e| {
+    let code = outcome.unwrap_or_else(|e| {
         eprintln!("error: {e:#}");
         sweep::exit_code_of(&e)
-    }))
+    });
+    if unconverged {
+        // The runs are fine; the answer is not as precise as asked.
+        eprintln!(
+            "until-ci: not converged: the point budget (--max-points {}) ran out before every \
+             interval was within ±{}; raise --max-points",
+            args.max_points,
+            args.until_ci.unwrap_or_default()
+        );
+        return Ok(code.max(EXIT_RUNS_FAILED));
+    }
+    Ok(code)
 }
 
-/// The study grown (`--until-ci H`) until every model's exceedance interval is within ±H.
-fn grown(study: &Study, half_width: f64, max_points: u64, threads: Option<usize>) -> Result<Study> {
+/// The study grown (`--until-ci H`) until every model's exceedance interval is within ±H,
+/// and why the growth stopped.
+fn grown(
+    study: &Study,
+    half_width: f64,
+    max_points: u64,
+    threads: Option<usize>,
+) -> Result<(Study, until::Stop)> {
     let target = until::UntilCi {
         half_width,
         max_points,
@@ -186,19 +214,26 @@ fn grown(study: &Study, half_width: f64, max_points: u64, threads: Option<usize>
     for l in until::describe(&g) {
         println!("{l}");
     }
-    Ok(g.study)
+    Ok((g.study, g.stop))
 }
 
 /// `splash envelope`: checks the limit, the study's velocity range and the result directory
 /// (writable, and holding no other study's results unless `force`), then computes.
 fn envelope_command(
     study: &Path,
-    limit_g: f64,
+    limit_g: Option<f64>,
     out: &Path,
     threads: Option<usize>,
     force: bool,
 ) -> Result<i32> {
+    threads_checked(threads)?;
     let s = load(study)?;
+    let limit_g = match limit_g.or(s.g_limit()) {
+        Some(g) => g,
+        None => anyhow::bail!(
+            "the study sets no g_limit: give the limit with --limit-g G (in g, e.g. 15)"
+        ),
+    };
     anyhow::ensure!(
         limit_g.is_finite() && limit_g > 0.0,
         "--limit-g {limit_g}: the limit must be a positive number of g"
@@ -216,6 +251,25 @@ fn envelope_command(
     Ok(reported(crate::envelope::run(
         &s, range, limit_g, out, threads,
     )))
+}
+
+/// `--threads`: at least one (left out, one per core); more than the machine's cores is
+/// allowed (a shared node may report fewer) but said, since the runs then compete for them.
+fn threads_checked(threads: Option<usize>) -> Result<Option<usize>> {
+    if let Some(t) = threads {
+        anyhow::ensure!(
+            t >= 1,
+            "--threads {t}: give at least 1 (leave it out for one per core)"
+        );
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        if t > cores {
+            eprintln!(
+                "warning: --threads {t} is more than this machine's {cores} cores: the runs \
+                 will take turns on them, slower than on {cores} threads"
+            );
+        }
+    }
+    Ok(threads)
 }
 
 /// Fails, before any work, unless `dir` can be created and written to.
@@ -294,8 +348,8 @@ fn check(study: &Study) {
     }
 }
 
-fn run(study: &Study, args: &RunArgs, opts: &RunOptions) -> Result<i32> {
-    let report = sweep::run_whole(study, &args.out, opts, args.force, !args.quiet)?;
+fn run(study: &Study, args: &RunArgs, opts: &RunOptions, progress: sweep::Progress) -> Result<i32> {
+    let report = sweep::run_whole(study, &args.out, opts, args.force, progress)?;
     if args.json {
         report.print_json(study)?;
     } else {
@@ -342,6 +396,10 @@ pub fn run_study(
     let opts = RunOptions {
         threads,
         resume: false,
+    };
+    let progress = sweep::Progress {
+        show: progress,
+        ..sweep::Progress::NONE
     };
     sweep::run_whole(study, out, &opts, true, progress)
 }

@@ -56,7 +56,7 @@ pub fn scaling(
                 threads: Some(t),
                 resume: false,
             };
-            let report = run_whole(study, &scratch, &opts, true, false)
+            let report = run_whole(study, &scratch, &opts, true, crate::sweep::Progress::NONE)
                 .with_context(|| format!("running {} on {t} threads", study.name()))?;
             best = best.min(report.seconds);
             runs = report.tally.runs;

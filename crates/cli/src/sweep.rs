@@ -12,6 +12,7 @@ use splash_sweep::{
     Build, Event, PARTS_DIR, RunOptions, Shard, StudyTables, SweepError, TableTarget,
     check_same_study, clear, compute_shard, compute_table, summary_metadata,
 };
+use std::io::IsTerminal;
 use std::path::Path;
 use std::time::Instant;
 
@@ -52,11 +53,61 @@ pub(crate) fn tables(study: &Study) -> Result<StudyTables<'_, impl Fn(u64) -> Ca
     })
 }
 
-/// What the sweep says as it goes, on stderr, and the progress bar (drawn only when
-/// `progress` and stderr is a terminal). `asked_resume`: whether the user passed `--resume`
-/// (or the run found its study's result complete and only reports it).
-fn reporter(progress: bool, asked_resume: bool) -> impl FnMut(Event<'_>) + Send {
+/// How progress is shown on stderr: a bar when it is a terminal, otherwise (a batch job's
+/// log) a plain line every `every`; nothing when `show` is false (`--quiet`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Whether to show any.
+    pub show: bool,
+    /// The interval of the plain lines.
+    pub every: std::time::Duration,
+}
+
+impl Progress {
+    /// No progress at all.
+    pub const NONE: Progress = Progress {
+        show: false,
+        every: std::time::Duration::from_secs(30),
+    };
+}
+
+/// Plain progress lines for a log: done/total, the rate of this process's runs, the ETA.
+struct LogLines {
+    total: u64,
+    kept: u64,
+    started: Instant,
+    last: Instant,
+    every: std::time::Duration,
+}
+
+impl LogLines {
+    fn line(&mut self, done: u64) {
+        let now = Instant::now();
+        if now.duration_since(self.last) < self.every || done >= self.total {
+            return;
+        }
+        self.last = now;
+        let secs = now.duration_since(self.started).as_secs_f64();
+        let rate = (done - self.kept) as f64 / secs.max(1e-9);
+        let eta = if rate > 0.0 {
+            format!("{:.0} s", (self.total - done) as f64 / rate)
+        } else {
+            "unknown".to_owned()
+        };
+        eprintln!(
+            "progress: {done}/{} runs ({:.1} %), {rate:.0} runs/s, ETA {eta}",
+            self.total,
+            100.0 * done as f64 / self.total.max(1) as f64
+        );
+    }
+}
+
+/// What the sweep says as it goes, on stderr, and its progress (see [`Progress`]).
+/// `asked_resume`: whether the user passed `--resume` (or the run found its study's result
+/// complete and only reports it).
+fn reporter(progress: Progress, asked_resume: bool) -> impl FnMut(Event<'_>) + Send {
     let mut bar = None;
+    let mut log: Option<LogLines> = None;
     move |event| match event {
         Event::Complete { table } if asked_resume => {
             eprintln!("resume: {} is already complete", table.display())
@@ -77,13 +128,26 @@ fn reporter(progress: bool, asked_resume: bool) -> impl FnMut(Event<'_>) + Send 
             "resume: kept {parts} parts ({runs} runs) of an interrupted run; computing {todo} parts"
         ),
         Event::Started { runs, done } => {
-            let b = crate::progress_bar(runs, !progress);
+            if progress.show && !std::io::stderr().is_terminal() {
+                let now = Instant::now();
+                log = Some(LogLines {
+                    total: runs,
+                    kept: done,
+                    started: now,
+                    last: now,
+                    every: progress.every,
+                });
+            }
+            let b = crate::progress_bar(runs, !progress.show);
             b.set_position(done);
             bar = Some(b);
         }
         Event::Progress { done } => {
             if let Some(b) = &bar {
                 b.set_position(done)
+            }
+            if let Some(l) = &mut log {
+                l.line(done)
             }
         }
         Event::Computed => {
@@ -103,7 +167,7 @@ pub fn run_whole(
     out: &Path,
     opts: &RunOptions,
     force: bool,
-    progress: bool,
+    progress: Progress,
 ) -> Result<crate::RunReport> {
     let started = Instant::now();
     let t = tables(study)?;
@@ -154,7 +218,7 @@ pub fn run_shard(
     out: &Path,
     shard: Shard,
     opts: &RunOptions,
-    progress: bool,
+    progress: Progress,
 ) -> Result<i32> {
     let started = Instant::now();
     let t = tables(study)?;

@@ -78,6 +78,8 @@ const SPEED: &[Unit] = &[
     unit("ft/s", FT),
     unit("km/h", 1.0 / 3.6),
     unit("kn", 1852.0 / 3600.0),
+    // The international mile, 5280 ft.
+    unit("mph", 5280.0 * FT / 3600.0),
 ];
 const MASS: &[Unit] = &[
     unit("kg", 1.0),
@@ -415,7 +417,7 @@ mod tests {
         let e = parse_quantity("20", Quantity::Speed).unwrap_err();
         assert_eq!(
             e,
-            "\"20\" has no unit; write it with one, e.g. \"20 ft/s\" (speed units: m/s, ft/s, km/h, kn)"
+            "\"20\" has no unit; write it with one, e.g. \"20 ft/s\" (speed units: m/s, ft/s, km/h, kn, mph)"
         );
         let e = parse_quantity("3 stone", Quantity::MassOrWeight).unwrap_err();
         assert_eq!(

@@ -8,7 +8,7 @@ fn unit_errors_name_the_key() {
     assert_err(
         &doc("", SPHERE, GRID, "velocity = \"20\""),
         "parameters.velocity",
-        "\"20\" has no unit; write it with one, e.g. \"20 ft/s\" (speed units: m/s, ft/s, km/h, kn)",
+        "\"20\" has no unit; write it with one, e.g. \"20 ft/s\" (speed units: m/s, ft/s, km/h, kn, mph)",
     );
     assert_err(
         &doc("", SPHERE, GRID, "velocity = 20"),

@@ -1,0 +1,103 @@
+//! Small promises of the command line: a thread count of 0 is refused rather than read as
+//! "all cores", too many threads are warned about, `envelope` takes the study's own g limit,
+//! and `mph` is a speed.
+
+mod common;
+use common::{root, scratch, splash, text};
+
+fn study() -> String {
+    root()
+        .join("studies/bingman-table-viii.toml")
+        .display()
+        .to_string()
+}
+
+#[test]
+fn threads_zero_is_refused_and_too_many_is_warned_about() {
+    let dir = scratch("flags-threads");
+    let out = dir.to_str().unwrap();
+    let o = splash(&["run", &study(), "--out", out, "--threads", "0", "--quiet"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("--threads 0: give at least 1"),
+        "{}",
+        text(&o)
+    );
+    let o = splash(&[
+        "run",
+        &study(),
+        "--out",
+        out,
+        "--threads",
+        "1000",
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(
+        text(&o).contains("warning: --threads 1000 is more than"),
+        "{}",
+        text(&o)
+    );
+    let o = splash(&[
+        "envelope",
+        &study(),
+        "--out",
+        out,
+        "--limit-g",
+        "20",
+        "--threads",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn envelope_takes_the_studys_g_limit_when_no_limit_is_given() {
+    let dir = scratch("flags-envelope");
+    let grid = root().join("studies/capsule-pitch-grid.toml");
+    let text_of = std::fs::read_to_string(&grid).unwrap();
+    assert!(text_of.contains("g_limit"), "the study sets a limit");
+    let o = splash(&[
+        "envelope",
+        grid.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    // Without a limit anywhere, the message says what to give.
+    let bare = dir.join("bare.toml");
+    std::fs::write(
+        &bare,
+        text_of
+            .lines()
+            .filter(|l| !l.starts_with("g_limit"))
+            .collect::<Vec<_>>()
+            .join("\n"),
+    )
+    .unwrap();
+    let o = splash(&[
+        "envelope",
+        bare.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("--limit-g G"), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn mph_is_a_speed() {
+    let dir = scratch("flags-mph");
+    let path = dir.join("mph.toml");
+    std::fs::write(
+        &path,
+        "name = \"mph\"\nmodels = [\"rigid-vk\"]\n[body]\nshape = \"sphere\"\nradius = \"24 in\"\n\
+         [design]\nkind = \"grid\"\n[parameters]\nvelocity = { levels = [\"10 mph\"] }\nweight = \"30 lb\"\n",
+    )
+    .unwrap();
+    let study = splash_study::Study::from_path(&path).unwrap();
+    assert!((study.point(0).velocity_m_s - 4.4704).abs() < 1e-12);
+    let _ = std::fs::remove_dir_all(&dir);
+}
