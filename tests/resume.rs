@@ -304,3 +304,58 @@ fn an_interrupted_shard_resumes_and_merges_into_the_uninterrupted_data() {
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
     assert_eq!(digest(&study_dir.join("runs.parquet")), *expected);
 }
+
+/// Sends `signal` (`TERM`, `INT`) once `k` parts are committed; returns the run's output.
+fn signal_at(mut child: Child, parts: &Path, k: usize, signal: &str) -> Output {
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let out = child.wait_with_output().unwrap();
+            panic!("the run ended ({status}) before {k} parts: {}", text(&out));
+        }
+        if parts_in(parts) >= k {
+            let pid = child.id().to_string();
+            let sent = std::process::Command::new("kill")
+                .args([&format!("-{signal}"), &pid])
+                .status()
+                .unwrap();
+            assert!(sent.success());
+            return child.wait_with_output().unwrap();
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+}
+
+/// SIGTERM (what Slurm sends at the time limit) and SIGINT (Ctrl-C) stop a run after the
+/// chunks in flight: it keeps every committed part, says how many runs it kept and what to
+/// do, exits 143 or 130, and `--resume` ends with the data of an uninterrupted run.
+#[test]
+fn sigterm_and_sigint_keep_the_committed_parts_and_say_so() {
+    let (study, expected) = study_and_digest();
+    for (signal, code) in [("TERM", 143), ("INT", 130)] {
+        let dir = scratch(&format!("resume-sig{signal}"));
+        let parts = dir.join("resume/.parts");
+        let out = signal_at(start(study, &dir, false), &parts, 2, signal);
+        let said = text(&out);
+        assert_eq!(out.status.code(), Some(code), "SIG{signal}: {said}");
+        assert!(
+            said.contains("interrupted: ")
+                && said.contains(" of 700000 runs kept")
+                && said.contains("rerun with --resume"),
+            "{said}"
+        );
+        let kept_runs: u64 = said
+            .split("interrupted: ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next()?.parse().ok())
+            .unwrap();
+        assert!(
+            kept_runs >= 2 * (1 << 17),
+            "the two parts seen committed are kept: {said}"
+        );
+        assert!(!partial_in(&parts), "no half-written part is left behind");
+        let resumed = start(study, &dir, true).wait_with_output().unwrap();
+        assert_eq!(resumed.status.code(), Some(0), "{}", text(&resumed));
+        assert_eq!(digest(&dir.join("resume/runs.parquet")), *expected);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

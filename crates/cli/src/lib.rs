@@ -178,7 +178,11 @@ fn run_command(args: RunArgs) -> Result<i32> {
         None => run(&study, &args, &opts, progress),
     };
     let code = outcome.unwrap_or_else(|e| {
-        eprintln!("error: {e:#}");
+        // A stop is what the user asked for, not an error: its line says what was kept.
+        match e.downcast_ref::<splash_sweep::SweepError>() {
+            Some(stopped @ splash_sweep::SweepError::Stopped { .. }) => eprintln!("{stopped}"),
+            _ => eprintln!("error: {e:#}"),
+        }
         sweep::exit_code_of(&e)
     });
     if unconverged {

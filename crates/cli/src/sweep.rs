@@ -5,6 +5,7 @@
 //! messages and a progress bar, and the outcome an exit code.
 
 use anyhow::{Context, Result};
+use signal_hook::consts::{SIGINT, SIGTERM};
 use splash_core::Case;
 use splash_output::{RUNS_FILE, RunsLayout};
 use splash_study::Study;
@@ -14,6 +15,8 @@ use splash_sweep::{
 };
 use std::io::IsTerminal;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicUsize};
+use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
 /// This build of Splash, as every part and manifest records it.
@@ -24,9 +27,11 @@ pub(crate) const BUILD: Build = Build {
 
 /// The exit code of a failed `splash run`: 2 when nothing was run because the command
 /// conflicts with what is on disk (an interrupted run without `--resume`, a manifest of
-/// another sweep, another process on the same parts), 1 otherwise.
+/// another sweep, another process on the same parts, another study's result), 128 + the
+/// signal's number when a signal stopped it, 1 otherwise.
 pub fn exit_code_of(e: &anyhow::Error) -> i32 {
     match e.downcast_ref::<SweepError>() {
+        Some(SweepError::Stopped { signal, .. }) => stopped_exit_code(*signal),
         Some(
             SweepError::Interrupted { .. }
             | SweepError::ManifestMismatch { .. }
@@ -36,6 +41,32 @@ pub fn exit_code_of(e: &anyhow::Error) -> i32 {
         ) => crate::EXIT_BAD_INPUT,
         _ => crate::EXIT_RUNS_FAILED,
     }
+}
+
+/// The signal that asked the run to stop (SIGINT, or SIGTERM as Slurm sends at the time
+/// limit), 0 until one comes. The handlers are installed on first use: the first signal lets
+/// the chunks in flight finish and their complete parts be committed; a second one exits at
+/// once (128 + its number), for a user who does not want to wait.
+fn stop_flag() -> &'static AtomicUsize {
+    static FLAG: OnceLock<Arc<AtomicUsize>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicUsize::new(0));
+        let seen = Arc::new(AtomicBool::new(false));
+        for sig in [SIGINT, SIGTERM] {
+            // Not fatal: without handlers the signals keep their default (the parts already
+            // committed survive a kill all the same).
+            let _ = signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, seen.clone())
+                .and_then(|_| signal_hook::flag::register(sig, seen.clone()))
+                .and_then(|_| signal_hook::flag::register_usize(sig, flag.clone(), sig as usize));
+        }
+        flag
+    })
+}
+
+/// The exit code of a run stopped by signal `signal`: 128 + its number (130 for SIGINT, 143
+/// for SIGTERM), as a shell reports a process the signal killed.
+pub fn stopped_exit_code(signal: usize) -> i32 {
+    128 + signal as i32
 }
 
 /// The study as its sweep sees it: provenance, hash, built models, runs layout, points.
@@ -50,6 +81,7 @@ pub(crate) fn tables(study: &Study) -> Result<StudyTables<'_, impl Fn(u64) -> Ca
         },
         point: move |i| study.point(i),
         build: BUILD,
+        stop: Some(stop_flag()),
     })
 }
 

@@ -125,6 +125,7 @@ pub fn grow(
             point: |i| current.point(i),
             // The counter reads the outputs only.
             columns: &[],
+            stop: None,
         };
         let new = done_points * nm..points * nm;
         let (c, _) = pool

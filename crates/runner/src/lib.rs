@@ -17,6 +17,7 @@ use rayon::prelude::*;
 use splash_core::{Case, Input, InputValues, Model, Record, Row, RowSink, RunError, Status, Tally};
 use std::ops::Range;
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// What the runner was asked to do: `n_points` design points, each through every model.
@@ -29,6 +30,10 @@ pub struct Plan<'a, P> {
     pub point: P,
     /// The inputs each row carries of its point, in the runs table's column order.
     pub columns: &'a [Input],
+    /// When set and non-zero (a signal's number, set by its handler), no further chunk is
+    /// started: the rows of the chunks already computed reach the sink, and the run returns
+    /// early with their tally.
+    pub stop: Option<&'a AtomicUsize>,
 }
 
 /// Why a batch stopped (a failed run never stops it).
@@ -127,6 +132,9 @@ where
     'ranges: for range in ranges {
         let mut start = range.start;
         while start < range.end {
+            if plan.stop.is_some_and(|s| s.load(Ordering::Relaxed) != 0) {
+                break 'ranges;
+            }
             let end = ((start / chunk + 1) * chunk).min(range.end);
             let rows = run_chunk(plan, start..end);
             for r in &rows {
@@ -143,9 +151,9 @@ where
     drop(tx);
     match writer.join() {
         Ok(Ok(sink)) => {
-            debug_assert_eq!(
-                tally.runs,
-                ranges.iter().map(|r| r.end - r.start).sum::<u64>()
+            debug_assert!(
+                plan.stop.is_some()
+                    || tally.runs == ranges.iter().map(|r| r.end - r.start).sum::<u64>()
             );
             Ok((sink, tally))
         }
@@ -287,6 +295,7 @@ mod tests {
             n_points: 600,
             point,
             columns: COLUMNS,
+            stop: None,
         };
         let prev = std::panic::take_hook();
         std::panic::set_hook(Box::new(|_| {}));
@@ -319,6 +328,7 @@ mod tests {
             n_points: 40_000,
             point,
             columns: COLUMNS,
+            stop: None,
         };
         let key = |rows: Vec<Row>| {
             rows.into_iter()
@@ -359,6 +369,7 @@ mod tests {
             n_points: 10,
             point,
             columns: COLUMNS,
+            stop: None,
         };
         let _ = run_ranges(&plan, &[0..5, 4..6], Collect::default(), &mut |_| {});
     }
@@ -371,6 +382,7 @@ mod tests {
             n_points: 3000,
             point,
             columns: COLUMNS,
+            stop: None,
         };
         let go = |threads| {
             let pool = rayon::ThreadPoolBuilder::new()

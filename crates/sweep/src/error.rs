@@ -126,6 +126,21 @@ pub enum SweepError {
         /// This run's value.
         expected: String,
     },
+    /// The run was stopped (a signal): the parts committed before it are kept.
+    #[error(
+        "interrupted: {kept} of {total} runs kept in {}; rerun with --resume",
+        dir.display()
+    )]
+    Stopped {
+        /// The parts directory.
+        dir: PathBuf,
+        /// Runs in the parts kept (from this and earlier sessions).
+        kept: u64,
+        /// Runs of the table.
+        total: u64,
+        /// The signal's number.
+        signal: usize,
+    },
     /// The worker threads could not be started.
     #[error("starting the worker threads")]
     Pool(#[source] rayon::ThreadPoolBuildError),

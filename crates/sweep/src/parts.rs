@@ -386,6 +386,13 @@ impl PartsWriter {
         }))
     }
 
+    /// After a stop: the parts committed so far. The rows of the part in progress are not
+    /// kept (dropping its writer removes its `.partial` file); a resume computes that part.
+    pub fn finish_stopped(mut self) -> Result<Vec<Piece>, SweepError> {
+        drop(self.current.take());
+        self.committer.join()
+    }
+
     /// The parts written, in order, once every one is committed; an error if any part given
     /// to it is incomplete.
     pub fn finish(mut self) -> Result<Vec<Piece>, SweepError> {

@@ -194,7 +194,18 @@ pub fn compute_table<P: Fn(u64) -> Case + Sync>(
         done: kept,
     });
     let mut pieces = scan.done;
-    pieces.extend(compute_parts(t, &pool, writer, &scan.todo, kept, report)?);
+    match compute_parts(t, &pool, writer, &scan.todo, kept, report)? {
+        Computed::All(new) => pieces.extend(new),
+        Computed::Stopped(new, signal) => {
+            pieces.extend(new);
+            return Err(SweepError::Stopped {
+                dir: target.parts.clone(),
+                kept: pieces.iter().map(|p| p.runs.end - p.runs.start).sum(),
+                total: target.runs.end - target.runs.start,
+                signal,
+            });
+        }
+    }
     let done = join_parts(t, target, pieces, kept, threads)?;
     parts.remove()?;
     Ok(done)
@@ -270,6 +281,13 @@ fn parts_to_compute(
     Ok(scan)
 }
 
+/// What step 4 computed: every part, or (after a stop, with the signal's number) the parts
+/// committed before it.
+enum Computed {
+    All(Vec<Piece>),
+    Stopped(Vec<Piece>, usize),
+}
+
 /// Step 4: the parts `todo` computed on `pool` into `writer`, which commits each as soon as
 /// it is complete; the pieces written, in order. Progress counts the `kept` runs too.
 fn compute_parts<P: Fn(u64) -> Case + Sync>(
@@ -279,17 +297,25 @@ fn compute_parts<P: Fn(u64) -> Case + Sync>(
     todo: &[Range<u64>],
     kept: u64,
     report: &mut (dyn FnMut(Event<'_>) + Send),
-) -> Result<Vec<Piece>, SweepError> {
+) -> Result<Computed, SweepError> {
     let plan = t.plan();
-    let (writer, _) = pool
+    let (writer, tally) = pool
         .install(|| {
             splash_runner::run_ranges(&plan, todo, writer, &mut |done| {
                 report(Event::Progress { done: kept + done })
             })
         })
         .map_err(|e| SweepError::Run(Box::new(e)))?;
+    let wanted: u64 = todo.iter().map(|r| r.end - r.start).sum();
+    let signal = t
+        .stop
+        .map_or(0, |s| s.load(std::sync::atomic::Ordering::Relaxed));
+    if tally.runs < wanted && signal != 0 {
+        report(Event::Computed);
+        return Ok(Computed::Stopped(writer.finish_stopped()?, signal));
+    }
     report(Event::Computed);
-    writer.finish()
+    writer.finish().map(Computed::All)
 }
 
 /// Step 5: every piece of the table, kept or computed, joined into it.

@@ -5,6 +5,8 @@
 
 use std::ops::Range;
 
+use std::sync::atomic::AtomicUsize;
+
 use splash_core::{Case, Model, Provenance, STUDY_HASH_KEY, Tally};
 use splash_output::RunsLayout;
 use splash_runner::Plan;
@@ -35,6 +37,9 @@ pub struct StudyTables<'a, P> {
     pub point: P,
     /// The build computing it.
     pub build: Build,
+    /// Set non-zero (to the signal's number) to stop after the chunks in flight: the complete
+    /// parts stay committed and [`crate::compute_table`] returns [`crate::SweepError::Stopped`].
+    pub stop: Option<&'a AtomicUsize>,
 }
 
 impl<P: Fn(u64) -> Case + Sync> StudyTables<'_, P> {
@@ -60,6 +65,7 @@ impl<P: Fn(u64) -> Case + Sync> StudyTables<'_, P> {
             n_points: self.n_points(),
             point: &self.point,
             columns: &self.layout.inputs,
+            stop: self.stop,
         }
     }
 
