@@ -10,7 +10,8 @@ use splash_sweep::Shard;
 #[command(
     name = "splash",
     version,
-    about = "Batch engine for water-impact load studies"
+    about = "Batch engine for water-impact load studies",
+    after_help = "`splash models` lists the models a study may name; `splash units` the units its quantities may be written in."
 )]
 pub(crate) struct Cli {
     #[command(subcommand)]
@@ -33,6 +34,12 @@ pub(crate) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Every model: what it is, the inputs it needs, the study tables it reads, the outputs
+    /// it fills and its time window.
+    Models,
+    /// Every quantity a study may give, the unit it is held in, and the units it may be
+    /// written in.
+    Units,
     /// Parse and validate a study and print its design size; runs nothing.
     Check {
         /// The study file (TOML).

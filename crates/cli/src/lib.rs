@@ -13,6 +13,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 mod args;
+mod catalog;
 mod envelope;
 mod headline;
 mod history;
@@ -62,6 +63,14 @@ pub fn main() -> i32 {
 /// as running reports its own failures and returns their exit code.
 fn dispatch(command: Command) -> Result<i32> {
     match command {
+        Command::Models => {
+            catalog::models().iter().for_each(|l| println!("{l}"));
+            Ok(EXIT_OK)
+        }
+        Command::Units => {
+            catalog::units().iter().for_each(|l| println!("{l}"));
+            Ok(EXIT_OK)
+        }
         Command::Check { study } => {
             check(&load(&study)?);
             Ok(EXIT_OK)

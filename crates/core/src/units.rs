@@ -50,6 +50,22 @@ pub enum Quantity {
     Dimensionless,
 }
 
+impl Quantity {
+    /// Every quantity, in the order `splash units` lists them.
+    pub const ALL: [Quantity; 10] = [
+        Quantity::Length,
+        Quantity::Speed,
+        Quantity::MassOrWeight,
+        Quantity::Pressure,
+        Quantity::Density,
+        Quantity::Angle,
+        Quantity::Time,
+        Quantity::Frequency,
+        Quantity::FrequencyPerLength,
+        Quantity::Dimensionless,
+    ];
+}
+
 struct Unit {
     symbol: &'static str,
     /// Canonical units per one of this unit.
