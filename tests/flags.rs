@@ -101,3 +101,18 @@ fn mph_is_a_speed() {
     assert!((study.point(0).velocity_m_s - 4.4704).abs() < 1e-12);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn check_and_run_say_what_a_study_will_cost() {
+    let o = splash(&["check", &study()]);
+    let said = text(&o);
+    assert!(o.status.success(), "{said}");
+    assert!(
+        said.contains("estimate   16 runs, about ") && said.contains("at the peak of the join"),
+        "{said}"
+    );
+    let dir = scratch("flags-estimate");
+    let o = splash(&["run", &study(), "--out", dir.to_str().unwrap()]);
+    assert!(text(&o).contains("estimate: 16 runs"), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -19,6 +19,7 @@ mod headline;
 mod history;
 mod merge;
 mod plot;
+mod preflight;
 mod scaling;
 mod surrogate;
 mod sweep;
@@ -182,6 +183,21 @@ fn run_command(args: RunArgs) -> Result<i32> {
         study = g;
         unconverged = stop == until::Stop::Budget;
     }
+    let threads = opts
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let estimate = preflight::Preflight::of(&study, &args.out, threads);
+    if !args.quiet {
+        eprintln!("estimate: {}", estimate.line());
+    }
+    anyhow::ensure!(
+        !estimate.too_big() || args.force,
+        "the study's runs need about {} at the peak of the join and {} has {} free: free \
+         some space, choose another --out, or pass --force to run anyway",
+        preflight::size(estimate.peak_bytes),
+        args.out.display(),
+        preflight::size(estimate.free.unwrap_or(0))
+    );
     let outcome = match args.shard {
         Some(k) => sweep::run_shard(&study, &args.study, &args.out, k, &opts, progress),
         None => run(&study, &args, &opts, progress),
@@ -337,6 +353,12 @@ fn check(study: &Study) {
         println!("  varied     {}", varied.join(", "));
     }
     println!("  runs       {}", n.saturating_mul(m));
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let estimate = preflight::Preflight::of(study, Path::new("results"), threads);
+    println!(
+        "  estimate   {} (on {threads} threads, into results/)",
+        estimate.line()
+    );
     // Models that share a window are listed together.
     let mut windows: Vec<(Vec<&str>, String)> = Vec::new();
     for (model, window) in study.windows() {
