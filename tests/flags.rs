@@ -116,3 +116,46 @@ fn check_and_run_say_what_a_study_will_cost() {
     assert!(text(&o).contains("estimate: 16 runs"), "{}", text(&o));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Messages seen by users who made the mistakes: each names the file once and says what to
+/// write instead.
+#[test]
+fn common_file_mistakes_get_plain_messages() {
+    let dir = scratch("flags-mistakes");
+    let bad = dir.join("latin1.toml");
+    std::fs::write(&bad, b"name = \"caf\xe9\"\n").unwrap();
+    let said = text(&splash(&["check", bad.to_str().unwrap()]));
+    assert_eq!(said.matches("latin1.toml").count(), 1, "{said}");
+    assert!(
+        said.contains("line 1, column 12: byte 0xe9 is not UTF-8"),
+        "{said}"
+    );
+
+    let seed = dir.join("seed.toml");
+    std::fs::write(&seed, "name = \"s\"\nseed = 99999999999999999999999\n").unwrap();
+    let said = text(&splash(&["check", seed.to_str().unwrap()]));
+    assert!(
+        said.contains("TOML integers are at most 9223372036854775807"),
+        "{said}"
+    );
+
+    let study = dir.join("list.toml");
+    std::fs::write(
+        &study,
+        "name = \"l\"\nmodels = [\"rigid-vk\"]\n[body]\nshape = \"sphere\"\nradius = \"24 in\"\n\
+         [design]\nkind = \"list\"\nfile = \"l.csv\"\n[parameters]\nweight = \"30 lb\"\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("l.csv"), "velocity [ft/s];weight [lb]\n5;30\n").unwrap();
+    let said = text(&splash(&["check", study.to_str().unwrap()]));
+    assert!(said.contains("seems to use ';'"), "{said}");
+    // A spreadsheet's quoted export reads as written.
+    std::fs::write(
+        dir.join("l.csv"),
+        "\"velocity [ft/s]\",\"weight [lb]\"\n\"5\",\"30\"\n",
+    )
+    .unwrap();
+    let o = splash(&["check", study.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -330,7 +330,13 @@ fn scaling_command(study: &Path, threads: &[usize], repeat: usize, out: &Path) -
 }
 
 fn load(path: &Path) -> Result<Study> {
-    Study::from_path(path).with_context(|| format!("{}", path.display()))
+    Study::from_path(path).map_err(|e| {
+        if e.names_the_file() {
+            anyhow::Error::new(e)
+        } else {
+            anyhow::Error::new(e).context(path.display().to_string())
+        }
+    })
 }
 
 /// The study's models, built with its settings, as the runner takes them.

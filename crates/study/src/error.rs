@@ -83,7 +83,7 @@ enum Kind {
         byte: u8,
     },
     // toml's own message already carries line, column and a snippet.
-    #[error("{0}")]
+    #[error("{}{}", .0, syntax_hint(.0))]
     Syntax(toml::de::Error),
     #[error("{key}: {message}{}", line_suffix(*line))]
     Key {
@@ -110,6 +110,17 @@ enum Kind {
     },
 }
 
+/// What toml's message leaves unsaid: an integer too large for TOML (whose integers are
+/// 64-bit) reads as "invalid type: integer ... as i128".
+fn syntax_hint(e: &toml::de::Error) -> &'static str {
+    if e.message().contains("as i128") {
+        "TOML integers are at most 9223372036854775807 (2^63 - 1); a seed, for one, is an \
+         integer from 0 to that"
+    } else {
+        ""
+    }
+}
+
 fn line_suffix(line: Option<usize>) -> String {
     line.map(|l| format!(" (line {l})")).unwrap_or_default()
 }
@@ -122,6 +133,12 @@ impl StudyError {
             Kind::Key { key, .. } => Some(key.to_string()),
             _ => None,
         }
+    }
+
+    /// Whether the message already names the study file (it could not be read, or is not
+    /// UTF-8), so that a caller does not name it twice.
+    pub fn names_the_file(&self) -> bool {
+        matches!(&*self.0, Kind::Read { .. } | Kind::Encoding { .. })
     }
 
     /// The 1-based study-file line of a key error, where it could be found, or of the first

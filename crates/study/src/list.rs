@@ -50,7 +50,7 @@ pub(crate) fn parse(
     };
 
     let mut columns: Vec<Column> = Vec::new();
-    for (i, cell) in header.split(',').map(str::trim).enumerate() {
+    for (i, cell) in header.split(',').map(unquoted).enumerate() {
         let column = parse_header(cell)
             .and_then(|c| usable(c.slot).map(|()| c))
             .map_err(|m| StudyError::list_cell(file, header_line, i + 1, cell, m))?;
@@ -73,7 +73,7 @@ pub(crate) fn parse(
 
     let mut rows = Vec::new();
     for (line_no, line) in lines {
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let cells: Vec<&str> = line.split(',').map(unquoted).collect();
         if cells.len() != columns.len() {
             return Err(StudyError::list_line(
                 file,
@@ -122,6 +122,18 @@ pub(crate) fn parse(
 }
 
 fn parse_header(cell: &str) -> Result<Column, String> {
+    // A file written with another separator reads as one header cell holding every name.
+    for sep in [';', '\t'] {
+        if cell.contains(sep) {
+            let shown = if sep == ';' { "';'" } else { "a tab" };
+            return Err(format!(
+                "the header \"{}\" is one cell: a list file is comma-separated, and this one \
+                 seems to use {shown} (write e.g. \"{}\")",
+                cell.escape_default(),
+                cell.split(sep).map(str::trim).collect::<Vec<_>>().join(",")
+            ));
+        }
+    }
     let column = |slot: Input, factor: f64, unit: &'static str| Column {
         slot,
         factor,
@@ -166,6 +178,15 @@ fn parse_header(cell: &str) -> Result<Column, String> {
             None => Err(wrong_unit(&unit, q)),
         },
     }
+}
+
+/// A cell trimmed, and without the double quotes a spreadsheet's CSV export may put around
+/// it (a cell holds a name or a number, never a comma, so quoting carries nothing).
+fn unquoted(cell: &str) -> &str {
+    let cell = cell.trim();
+    cell.strip_prefix('"')
+        .and_then(|c| c.strip_suffix('"'))
+        .map_or(cell, str::trim)
 }
 
 fn unknown_header(cell: &str) -> String {
