@@ -65,10 +65,7 @@ pub fn units() -> Vec<String> {
          unit are dimensionless."
             .to_owned(),
     ];
-    for q in Quantity::ALL {
-        if q == Quantity::Dimensionless {
-            continue;
-        }
+    for q in Quantity::DIMENSIONAL {
         out.push(format!(
             "  {:<20} held in {:<7} {}",
             q.name(),

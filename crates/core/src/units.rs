@@ -50,22 +50,6 @@ pub enum Quantity {
     Dimensionless,
 }
 
-impl Quantity {
-    /// Every quantity, in the order `splash units` lists them.
-    pub const ALL: [Quantity; 10] = [
-        Quantity::Length,
-        Quantity::Speed,
-        Quantity::MassOrWeight,
-        Quantity::Pressure,
-        Quantity::Density,
-        Quantity::Angle,
-        Quantity::Time,
-        Quantity::Frequency,
-        Quantity::FrequencyPerLength,
-        Quantity::Dimensionless,
-    ];
-}
-
 struct Unit {
     symbol: &'static str,
     /// Canonical units per one of this unit.
@@ -141,7 +125,8 @@ const FREQUENCY_PER_LENGTH: &[Unit] = &[
 ];
 
 impl Quantity {
-    const DIMENSIONAL: [Quantity; 9] = [
+    /// Every quantity that has units, in the order `splash units` lists them.
+    pub const DIMENSIONAL: [Quantity; 9] = [
         Quantity::Length,
         Quantity::Speed,
         Quantity::MassOrWeight,
