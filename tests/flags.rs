@@ -159,3 +159,29 @@ fn common_file_mistakes_get_plain_messages() {
     assert!(o.status.success(), "{}", text(&o));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An output directory that cannot be written is the same bad input (exit 2, before any
+/// work) for every command that writes one.
+#[test]
+fn an_unwritable_out_is_exit_2_before_any_work_in_every_command() {
+    let dir = scratch("flags-readonly");
+    let file = dir.join("a-file");
+    std::fs::write(&file, "not a directory").unwrap();
+    let out = file.to_str().unwrap();
+    let grid = root().join("studies/capsule-pitch-grid.toml");
+    let grid = grid.to_str().unwrap();
+    for args in [
+        vec!["run", grid, "--out", out],
+        vec!["envelope", grid, "--out", out],
+        vec!["scaling", grid, "--out", out, "--repeat", "1"],
+    ] {
+        let o = splash(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+        assert!(
+            text(&o).contains("is not a directory splash can write to"),
+            "{}",
+            text(&o)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

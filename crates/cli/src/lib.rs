@@ -183,6 +183,7 @@ fn run_command(args: RunArgs) -> Result<i32> {
         study = g;
         unconverged = stop == until::Stop::Budget;
     }
+    writable(&args.out.join(study.name()))?;
     let threads = opts
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -313,6 +314,7 @@ fn writable(dir: &Path) -> Result<()> {
 /// `splash scaling`: measures, then prints the table of figures.
 fn scaling_command(study: &Path, threads: &[usize], repeat: usize, out: &Path) -> Result<i32> {
     let s = load(study)?;
+    writable(&out.join(s.name()))?;
     let (points, table, figure) = crate::scaling::scaling(&s, threads, repeat, out)?;
     println!("threads  wall (s)  runs/s      speed-up  efficiency");
     for p in &points {
