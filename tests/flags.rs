@@ -185,3 +185,38 @@ fn an_unwritable_out_is_exit_2_before_any_work_in_every_command() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `splash scaling` says when its figures are the machine's state (more threads than cores, a
+/// speed-up below 1), and its table records the build, the cores and the load.
+#[test]
+fn scaling_names_the_machine_and_its_load() {
+    let dir = scratch("flags-scaling");
+    let o = splash(&[
+        "scaling",
+        &study(),
+        "--threads",
+        "1,512",
+        "--repeat",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let said = text(&o);
+    assert!(o.status.success(), "{said}");
+    assert!(
+        said.contains("fewer than the thread counts measured"),
+        "{said}"
+    );
+    let meta =
+        splash_output::read_metadata(&dir.join("bingman-table-viii/scaling.parquet")).unwrap();
+    for key in [
+        "splash.study_hash",
+        "splash.version",
+        "splash.commit",
+        "splash.scaling.cores",
+        "splash.scaling.load_average",
+    ] {
+        assert!(meta.iter().any(|(k, _)| k == key), "{key} in {meta:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -327,6 +327,26 @@ fn scaling_command(study: &Path, threads: &[usize], repeat: usize, out: &Path) -
             100.0 * p.efficiency
         );
     }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let slower = points.iter().skip(1).any(|p| p.speedup < 1.0);
+    let beyond = points.iter().any(|p| p.threads > cores);
+    if slower || beyond {
+        // A speed-up below 1 is the machine's state, not a property of Splash: say what it was.
+        let load = std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .and_then(|l| l.split_whitespace().next().map(str::to_owned))
+            .unwrap_or_else(|| "unknown".to_owned());
+        println!(
+            "note: this machine has {cores} cores{}; its load average was {load} at the end. \
+             More threads than free cores share them and run slower: measure on an idle \
+             machine, with at most {cores} threads.",
+            if beyond {
+                ", fewer than the thread counts measured"
+            } else {
+                ""
+            }
+        );
+    }
     println!("wrote {} and {}", table.display(), figure.display());
     Ok(EXIT_OK)
 }

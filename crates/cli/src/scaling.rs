@@ -103,6 +103,11 @@ pub fn scaling(
             ("splash.version".into(), env!("CARGO_PKG_VERSION").into()),
             ("splash.commit".into(), env!("SPLASH_COMMIT").into()),
             (
+                "splash.scaling.load_average".into(),
+                std::fs::read_to_string("/proc/loadavg")
+                    .map_or("unknown".to_owned(), |l| l.trim().to_owned()),
+            ),
+            (
                 "splash.scaling.cores".into(),
                 std::thread::available_parallelism()
                     .map_or(0, |n| n.get())
