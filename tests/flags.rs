@@ -220,3 +220,72 @@ fn scaling_names_the_machine_and_its_load() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A design point outside a model's stated range is said by `check` before anything runs,
+/// and its rows stay `ok` (the number is still the model's answer) with the reason as their
+/// message.
+#[test]
+fn points_outside_a_models_stated_range_are_said_and_marked() {
+    let dir = scratch("flags-validity");
+    let path = dir.join("range.toml");
+    std::fs::write(
+        &path,
+        "name = \"range\"\nmodels = [\"rigid-vk\", \"shell-2dof\"]\n[body]\nshape = \"sphere\"\n\
+         radius = \"24 in\"\n[shell]\nyoungs_modulus = \"10.5e6 psi\"\n[design]\nkind = \"list\"\n\
+         file = \"points.csv\"\n[parameters]\nweight = \"30 lb\"\ngauge = \"0.04 in\"\n",
+    )
+    .unwrap();
+    // Point 0 inside both ranges; point 1 too fast for momentum theory (rigid-vk only runs
+    // it fast); point 2 a shell 2 in thick on 24 in, R/h = 12.
+    std::fs::write(
+        dir.join("points.csv"),
+        "velocity [ft/s],gauge [in]\n20,0.04\n300,0.04\n20,2\n",
+    )
+    .unwrap();
+    let said = text(&splash(&["check", path.to_str().unwrap()]));
+    assert!(
+        said.contains("rigid-vk: 1 of 3 design points are outside its stated range"),
+        "{said}"
+    );
+    assert!(said.contains("shell-2dof: 2 of 3 design points"), "{said}");
+    let o = splash(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "outside the range is still ok: {}",
+        text(&o)
+    );
+    let cols = splash_output::read_columns(
+        &dir.join("range/runs.parquet"),
+        &["point_id", "model", "status", "message"],
+    )
+    .unwrap();
+    let (model, status, message) = (cols[1].as_text(), cols[2].as_text(), &cols[3]);
+    let message = match message {
+        splash_output::Column::Text(m) => m.clone(),
+        c => panic!("{c:?}"),
+    };
+    assert!(status.iter().all(|s| s == "ok"));
+    assert_eq!(message[0], None, "point 0 rigid-vk is inside");
+    assert!(
+        message[2]
+            .as_deref()
+            .unwrap()
+            .contains("of the water's sound speed"),
+        "{:?}",
+        message[2]
+    );
+    assert_eq!(model[5], "shell-2dof");
+    assert!(
+        message[5].as_deref().unwrap().contains("R/h = 12.0"),
+        "{:?}",
+        message[5]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

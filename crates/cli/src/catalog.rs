@@ -44,6 +44,7 @@ pub fn models() -> Vec<String> {
             "  outputs  {} (every other output null)",
             outputs.join(", ")
         ));
+        out.push(format!("  valid    {}", m.validity));
         out.push(format!(
             "  window   {}",
             match m.window {

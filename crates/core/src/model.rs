@@ -51,6 +51,14 @@ pub trait Model: Send + Sync {
         let _ = case;
         1e-6
     }
+    /// Where `case` lies outside the range the model's theory is stated for, why, in one
+    /// sentence; `None` inside it (the default: no stated limit). A run outside stays `ok`
+    /// where the number is still the model's answer, and the sentence becomes its message;
+    /// `splash check` counts the design points outside before anything runs.
+    fn validity(&self, case: &Case) -> Option<String> {
+        let _ = case;
+        None
+    }
     /// The run's time history at `n` instants from contact to the window's end (the thesis'
     /// Figures 5, 6 and 12-15), for looking at one run; `Ok(None)` for a model that keeps none.
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {

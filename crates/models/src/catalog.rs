@@ -72,6 +72,8 @@ pub struct ModelInfo {
     pub outputs: &'static [Output],
     /// The time window of its peaks.
     pub window: TimeWindow,
+    /// Its stated range of validity, in words (what `Model::validity` checks per run).
+    pub validity: &'static str,
     /// The model, built with a study's settings.
     pub build: fn(&Settings) -> Result<Arc<dyn Model>, BuildError>,
 }

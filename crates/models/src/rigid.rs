@@ -54,6 +54,9 @@ impl Model for Rigid {
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
         rigid_history(case, self.theory, &self.solver, n).map(Some)
     }
+    fn validity(&self, case: &Case) -> Option<String> {
+        crate::settings::compressible(case)
+    }
 }
 
 /// The converged solution at `n` depths evenly spaced from contact to the window end (the

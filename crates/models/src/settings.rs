@@ -270,6 +270,25 @@ impl SolverSettings {
     }
 }
 
+/// The largest contact velocity, as a fraction of the water's sound speed, for which the
+/// incompressible momentum theories (von Karman, Wagner, Bingman's shell) are stated: above
+/// it the water's compressibility (the acoustic phase of `shock_pressure_pa`) is no longer a
+/// short prelude to the load they compute.
+pub const MAX_MACH: f64 = 0.05;
+
+/// Outside the incompressible theories' range: `V0 > MAX_MACH c`.
+pub fn compressible(case: &crate::Case) -> Option<String> {
+    let (v, c) = (case.velocity_m_s, case.water.sound_speed_m_s);
+    (v > MAX_MACH * c).then(|| {
+        format!(
+            "outside the model's stated range: contact velocity {v:.4} m/s is {:.3} of the \
+             water's sound speed ({c} m/s), above the {MAX_MACH} where incompressible \
+             momentum theory holds",
+            v / c
+        )
+    })
+}
+
 /// Two windows find the same peak when their peak_g agree to this relative difference (the
 /// integrators' own tolerance leaves about 1e-6).
 pub const SAME_PEAK: f64 = 1e-5;

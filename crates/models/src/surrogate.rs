@@ -434,6 +434,10 @@ impl Model for Corrected {
         Ok(out)
     }
 
+    fn validity(&self, case: &Case) -> Option<String> {
+        self.base.validity(case)
+    }
+
     fn cost_hint_s(&self, _case: &Case) -> f64 {
         // One rigid run and a few dozen multiply-adds.
         2e-6

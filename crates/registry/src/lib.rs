@@ -47,6 +47,19 @@ const SHELL_OUTPUTS: &[Output] = &[
     Output::ShockDuration,
 ];
 
+/// The incompressible momentum theories' range (`splash_models::settings::MAX_MACH`).
+const INCOMPRESSIBLE: &str =
+    "incompressible momentum theory: contact velocity at most 0.05 of the water's sound speed";
+/// The shell models' range: incompressible, and a thin shell.
+const THIN_SHELL: &str = "incompressible (contact velocity at most 0.05 of the water's sound speed) and a thin shell (R/h of 20 and up)";
+/// The surrogate's: its base model's, inside the training box.
+const SURROGATE: &str =
+    "its base model's, and inside its training box (outside it a run is invalid)";
+/// SPH's.
+const SPH: &str = "none stated beyond its inputs' checks; resolution decides its accuracy (see results/validation/sph.md)";
+/// The analytic test functions'.
+const TEST_FUNCTION: &str = "any x1..x8 (a test function, not physics)";
+
 /// Every model, in the order messages list them.
 pub static MODELS: &[ModelInfo] = &[
     ModelInfo {
@@ -56,6 +69,7 @@ pub static MODELS: &[ModelInfo] = &[
         tables: &[],
         outputs: RIGID_OUTPUTS,
         window: TimeWindow::Solver,
+        validity: INCOMPRESSIBLE,
         build: |s| Ok(Arc::new(Rigid::new(Theory::VonKarman, s.solver))),
     },
     ModelInfo {
@@ -65,6 +79,7 @@ pub static MODELS: &[ModelInfo] = &[
         tables: &[],
         outputs: RIGID_OUTPUTS,
         window: TimeWindow::Solver,
+        validity: INCOMPRESSIBLE,
         build: |s| Ok(Arc::new(Rigid::new(Theory::Wagner, s.solver))),
     },
     ModelInfo {
@@ -74,6 +89,7 @@ pub static MODELS: &[ModelInfo] = &[
         tables: &[SettingsTable::Shell, SettingsTable::Ode],
         outputs: SHELL_OUTPUTS,
         window: TimeWindow::Solver,
+        validity: THIN_SHELL,
         build: |s| {
             let m = Shell::new(Formulation::CentreOfGravity, s.solver, s.shell.clone());
             Ok(Arc::new(m))
@@ -87,6 +103,7 @@ pub static MODELS: &[ModelInfo] = &[
         // Every output: the shell's, and the lower surface's acceleration.
         outputs: &Output::ALL,
         window: TimeWindow::Solver,
+        validity: THIN_SHELL,
         build: |s| {
             let m = Shell::new(Formulation::LowerSurface, s.solver, s.shell.clone());
             Ok(Arc::new(m))
@@ -109,6 +126,7 @@ pub static MODELS: &[ModelInfo] = &[
         window: TimeWindow::Own(
             "from contact until von Karman's added mass reaches the body's, or the tank's first echo, at most the [solver] window's start",
         ),
+        validity: SPH,
         build: |s| Ok(Arc::new(SphModel::with_settings(&s.sph, &s.solver))),
     },
     ModelInfo {
@@ -118,6 +136,7 @@ pub static MODELS: &[ModelInfo] = &[
         tables: &[SettingsTable::Surrogate],
         outputs: &CORRECTED,
         window: TimeWindow::Solver,
+        validity: SURROGATE,
         build: build_surrogate,
     },
     ModelInfo {
@@ -129,6 +148,7 @@ pub static MODELS: &[ModelInfo] = &[
         tables: &[],
         outputs: &[Output::PeakG],
         window: TimeWindow::Timeless,
+        validity: TEST_FUNCTION,
         build: |_| Ok(Arc::new(Ishigami::STANDARD)),
     },
     ModelInfo {
@@ -138,6 +158,7 @@ pub static MODELS: &[ModelInfo] = &[
         tables: &[],
         outputs: &[Output::PeakG],
         window: TimeWindow::Timeless,
+        validity: TEST_FUNCTION,
         build: |_| Ok(Arc::new(SobolG::SALTELLI)),
     },
 ];

@@ -224,7 +224,7 @@ pub fn run_one(
     let outcome = run_guarded(model, case);
     let elapsed_s = started.elapsed().as_secs_f64();
     let (status, message, record) = match outcome {
-        Ok(rec) => (Status::Ok, None, rec),
+        Ok(rec) => (Status::Ok, model.validity(case), rec),
         Err(e) => (e.status(), Some(e.to_string()), Record::default()),
     };
     Row {

@@ -35,7 +35,7 @@
 
 use crate::ode::Stats;
 use crate::settings::{ShellOptions, SolverSettings};
-use crate::{Case, Model, Record, RunError, Sample};
+use crate::{Body, Case, Model, Record, RunError, Sample};
 
 /// A shell model, `shell-2dof` or `shell-2dof-wet` by its formulation, with the study's solver
 /// settings and shell options.
@@ -102,11 +102,33 @@ impl Model for Shell {
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
         self.problem(case)?.history(n).map(Some)
     }
+    /// Incompressible (as the rigid models), and a thin shell: the shallow-shell stiffness
+    /// (eq. 2.22-2.35) and p_cr (eq. 2.29) are stated for R/h of [`MIN_RADIUS_GAUGE`] and up.
+    fn validity(&self, case: &Case) -> Option<String> {
+        if let Some(why) = crate::settings::compressible(case) {
+            return Some(why);
+        }
+        let (&Body::Sphere { radius_m } | &Body::Capsule { radius_m, .. }, Some(h)) =
+            (&case.body, case.gauge_m)
+        else {
+            return None;
+        };
+        (radius_m / h < MIN_RADIUS_GAUGE).then(|| {
+            format!(
+                "outside the model's stated range: R/h = {:.1} is below {MIN_RADIUS_GAUGE}, \
+                 where thin-shell theory holds",
+                radius_m / h
+            )
+        })
+    }
     fn cost_hint_s(&self, _case: &Case) -> f64 {
         // Measured: about 30 us a run at the default tolerance and t_end = 15 ms.
         3e-5
     }
 }
+
+/// The smallest radius-to-gauge ratio R/h the shell models' thin-shell theory is stated for.
+pub const MIN_RADIUS_GAUGE: f64 = 20.0;
 
 /// Which pair of equations a shell model is written in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -12,7 +12,7 @@ mod top;
 
 use std::path::Path;
 
-use splash_core::{Body, Input, InputTable};
+use splash_core::{Body, Case, Input, InputTable};
 use splash_models::{ModelInfo, SettingsTable};
 
 use crate::error::{KeyPath, StudyError};
@@ -116,7 +116,42 @@ pub(crate) fn parse(
     };
     let coverage = surrogate_coverage(&study);
     study.notes.extend(coverage);
+    let outside = validity_notes(&study);
+    study.notes.extend(outside);
     Ok(study)
+}
+
+/// For each model, the design points (of up to [`COVERAGE_SAMPLE`] evenly spaced) outside its
+/// stated range of validity (`Model::validity`), said up front; their rows stay `ok` and carry
+/// the reason as their message.
+fn validity_notes(study: &Study) -> Vec<String> {
+    let n = study.n_points();
+    let sample = n.min(COVERAGE_SAMPLE);
+    let points: Vec<(u64, Case)> = (0..sample)
+        .map(|k| (k as u128 * n as u128 / sample as u128) as u64)
+        .map(|i| (i, study.point(i)))
+        .collect();
+    let mut notes = Vec::new();
+    for (name, model) in study.models().iter().zip(study.built_models()) {
+        let mut outside = points
+            .iter()
+            .filter_map(|(i, c)| model.validity(c).map(|why| (*i, why)));
+        let Some((first, why)) = outside.next() else {
+            continue;
+        };
+        let count = 1 + outside.count();
+        notes.push(format!(
+            "{name}: {count} of {sample} {} are outside its stated range (e.g. point {first}: \
+             {why}); their rows stay ok, with the reason as their message",
+            if sample < n {
+                "sampled design points"
+            } else {
+                "design points"
+            },
+            why = why.trim_start_matches("outside the model's stated range: ")
+        ));
+    }
+    notes
 }
 
 /// Design points (of up to [`COVERAGE_SAMPLE`] evenly spaced) outside the training box of
