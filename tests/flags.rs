@@ -289,3 +289,21 @@ fn points_outside_a_models_stated_range_are_said_and_marked() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `splash models | head -1`: a closed stdout ends the process as it ends any Unix filter,
+/// without a panic message. The read end is closed before splash prints (it starts in
+/// milliseconds; closing takes microseconds), so its first line already meets a closed pipe.
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    use std::process::Stdio;
+    let mut child = common::splash_cmd()
+        .arg("models")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+}

@@ -38,6 +38,9 @@ pub const EXIT_BAD_INPUT: i32 = 2;
 
 /// Entry point of the binary: returns the process exit code.
 pub fn main() -> i32 {
+    // Rust ignores SIGPIPE, so printing to a closed pipe (`splash models | head`) panicked;
+    // the default ends the process quietly, after every table it wrote is complete.
+    sigpipe::reset();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

@@ -64,12 +64,15 @@ impl Preflight {
         let free = self.free.map_or("free space unknown".to_owned(), |f| {
             format!("{} free", size(f))
         });
+        let time = match duration(self.seconds) {
+            t if self.seconds < 1.0 => t,
+            t => format!("about {t}"),
+        };
         format!(
-            "{} runs, about {} on disk ({} at the peak of the join; {free}), about {}",
+            "{} runs, about {} on disk ({} at the peak of the join; {free}), {time}",
             self.runs,
             size(self.bytes),
             size(self.peak_bytes),
-            duration(self.seconds)
         )
     }
 
