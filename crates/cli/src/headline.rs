@@ -24,7 +24,12 @@ pub struct ModelHeadline {
     pub exceedance: Option<[f64; 4]>,
     /// The smallest buckling margin over the ok runs (negative: the shell buckles).
     pub min_buckling_margin: Option<f64>,
+    /// The mean wall time of one of its runs, s (from `elapsed_s`; each run on one core).
+    pub seconds_per_run: Option<f64>,
 }
+
+/// Above this mean time a run, the headline says it (a slow model's rate is its news).
+const SLOW_S: f64 = 0.01;
 
 /// One Sobol index row of peak_g: (model, input, S1, S1 lo, S1 hi, ST, ST lo, ST hi).
 pub type SobolLine = (String, String, [f64; 6]);
@@ -42,8 +47,14 @@ pub struct Headline {
 const LEADING: usize = 3;
 
 impl Headline {
-    /// Read from the summary and, if there is one, the Sobol table.
-    pub fn read(summary: &Path, sobol: Option<&Path>) -> Result<Headline> {
+    /// Read from the summary, the runs (their time; `study_models` in the study's order, the
+    /// order of their run_ids) and, if there is one, the Sobol table.
+    pub fn read(
+        summary: &Path,
+        runs: &Path,
+        study_models: &[String],
+        sobol: Option<&Path>,
+    ) -> Result<Headline> {
         let mut names = vec!["model", "output", "p50", "p95", "p99", "max", "min"];
         let counts: Vec<String> = Status::ALL.iter().map(|s| format!("n_{s}")).collect();
         names.extend(counts.iter().map(String::as_str));
@@ -69,6 +80,7 @@ impl Headline {
                     peak_g: None,
                     exceedance: None,
                     min_buckling_margin: None,
+                    seconds_per_run: None,
                 });
             }
             let m = models.last_mut().expect("pushed");
@@ -88,6 +100,14 @@ impl Headline {
                 "buckling_margin" => m.min_buckling_margin = f("min", i),
                 _ => {}
             }
+        }
+        // A model none of whose runs gave a value has no summary rows: matched by name.
+        let times = seconds_per_run(runs, study_models.len())?;
+        for m in &mut models {
+            m.seconds_per_run = study_models
+                .iter()
+                .position(|n| *n == m.model)
+                .and_then(|k| times[k]);
         }
         let sobol = match sobol {
             Some(path) => leading_indices(path)?,
@@ -129,6 +149,9 @@ impl Headline {
                     others.join(", ")
                 ));
             }
+            if let Some(t) = m.seconds_per_run.filter(|&t| t >= SLOW_S) {
+                out.push(format!("  {:<16} {t:.3} s per run (one core)", ""));
+            }
             if let Some(b) = m.min_buckling_margin {
                 let verdict = if b < 0.0 { "buckles" } else { "holds" };
                 out.push(format!(
@@ -168,6 +191,7 @@ impl Headline {
                         "limit_g": limit, "p": p, "lo": lo, "hi": hi, "over": "ok runs"
                     })),
                     "min_buckling_margin": m.min_buckling_margin,
+                    "seconds_per_run": m.seconds_per_run,
                 })
             })
             .collect();
@@ -184,6 +208,30 @@ impl Headline {
             .collect();
         json!({ "models": models, "sobol": sobol })
     }
+}
+
+/// The mean `elapsed_s` of each of `n_models` models' runs (the model of a run is its run_id
+/// modulo the model count), read a batch at a time so that a large table costs no memory.
+fn seconds_per_run(runs: &Path, n_models: usize) -> Result<Vec<Option<f64>>> {
+    let mut sums = vec![(0.0f64, 0u64); n_models];
+    if n_models > 0 {
+        splash_output::for_each_batch(runs, &["run_id", "elapsed_s"], |cols| {
+            if let (Column::U64(id), Column::F64(t)) = (&cols[0], &cols[1]) {
+                for (id, t) in id.iter().zip(t) {
+                    if let Some(t) = t {
+                        let s = &mut sums[(id % n_models as u64) as usize];
+                        s.0 += t;
+                        s.1 += 1;
+                    }
+                }
+            }
+        })
+        .with_context(|| format!("reading {}", runs.display()))?;
+    }
+    Ok(sums
+        .into_iter()
+        .map(|(s, n)| (n > 0).then(|| s / n as f64))
+        .collect())
 }
 
 /// The [`LEADING`] inputs of largest total index of each model's peak_g.

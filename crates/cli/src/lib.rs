@@ -582,13 +582,18 @@ impl RunReport {
                 tally.not_ok()
             );
         }
-        self.print_headline();
+        self.print_headline(study);
     }
 
     /// The headline table, read back from the summary (a summary that cannot be read is
     /// said, not fatal: the tables are written).
-    fn print_headline(&self) {
-        match headline::Headline::read(&self.summary, self.sobol.as_deref()) {
+    fn print_headline(&self, study: &Study) {
+        match headline::Headline::read(
+            &self.summary,
+            &self.runs,
+            study.models(),
+            self.sobol.as_deref(),
+        ) {
             Ok(h) => h.lines().iter().for_each(|l| println!("{l}")),
             Err(e) => eprintln!("warning: no headline: {e:#}"),
         }
@@ -596,7 +601,12 @@ impl RunReport {
 
     /// The report as one JSON object (`--json`).
     fn print_json(&self, study: &Study) -> Result<()> {
-        let h = headline::Headline::read(&self.summary, self.sobol.as_deref())?;
+        let h = headline::Headline::read(
+            &self.summary,
+            &self.runs,
+            study.models(),
+            self.sobol.as_deref(),
+        )?;
         let status: serde_json::Map<String, serde_json::Value> = Status::ALL
             .iter()
             .zip(self.tally.by_status)

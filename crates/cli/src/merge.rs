@@ -81,7 +81,7 @@ pub fn merge(dir: &Path, json: bool) -> Result<i32> {
         );
         crate::print_status(&done.tally);
         report.print_files();
-        report.print_headline();
+        report.print_headline(&study);
     }
     Ok(if done.tally.not_ok() > 0 {
         crate::EXIT_RUNS_FAILED
