@@ -62,7 +62,9 @@ fn json_gives_the_same_numbers_as_one_object() {
         m["exceedance"]["hi"].as_f64().unwrap(),
     );
     assert!(lo <= p && p <= hi, "{m}");
-    let t = m["seconds_per_run"].as_f64().expect("the model's mean time a run");
+    let t = m["seconds_per_run"]
+        .as_f64()
+        .expect("the model's mean time a run");
     assert!(t > 0.0 && t < 1.0, "{t}");
     let p50 = m["peak_g"]["p50"].as_f64().unwrap();
     assert!(p50 > 0.0 && p50 <= m["peak_g"]["max"].as_f64().unwrap());

@@ -157,15 +157,27 @@ fn frame<'a, 'b>(
         .y_label_area_size(90)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| draw_err(path, e))?;
+    let count = |v: &f64| count_label(*v);
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
+        .y_label_formatter(&count)
         .label_style(("sans-serif", 18))
         .axis_desc_style(("sans-serif", 20))
         .draw()
         .map_err(|e| draw_err(path, e))?;
     Ok(chart)
+}
+
+/// A tick label of a count axis: whole numbers only, without a decimal point ("1800", not
+/// "1800.0"); a tick between two counts is left bare.
+fn count_label(v: f64) -> String {
+    if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        String::new()
+    }
 }
 
 /// The legend of a chart's labelled series.
@@ -324,6 +336,22 @@ pub fn histogram(
                 Rectangle::new([(lx, ly - 6), (lx + 16, ly + 6)], colour.filled())
             });
     }
+    if series.len() >= 2 {
+        // Where two translucent histograms overlap they mix into a third colour: named too.
+        let (a, b) = (
+            Palette99::pick(0).to_rgba().mix(0.45),
+            Palette99::pick(1).to_rgba().mix(0.45),
+        );
+        chart
+            .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+            .map_err(|e| draw_err(path, e))?
+            .label(format!("{} and {} overlapping", series[0].0, series[1].0))
+            .legend(move |(lx, ly)| {
+                EmptyElement::at((lx, ly))
+                    + Rectangle::new([(0, -6), (16, 6)], a.filled())
+                    + Rectangle::new([(0, -6), (16, 6)], b.filled())
+            });
+    }
     if let Some((l, name)) = limit {
         chart
             .draw_series(LineSeries::new([(l, 0.0), (l, top)], RED.stroke_width(3)))
@@ -452,6 +480,13 @@ fn line_chart(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_are_labelled_as_whole_numbers() {
+        assert_eq!(count_label(1800.0), "1800");
+        assert_eq!(count_label(0.0), "0");
+        assert_eq!(count_label(0.5), "");
+    }
 
     /// Decode a PNG: (width, height, number of distinct colours).
     fn decode(path: &Path) -> (u32, u32, usize) {
