@@ -113,15 +113,19 @@ fn draw_err(path: &Path, e: impl std::fmt::Display) -> PlotError {
     }
 }
 
-fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+/// The smallest and largest finite value, unpadded (what a colour scale states).
+fn data_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
-    if lo > hi {
-        return None;
-    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// An axis range: the data's, padded so that no point sits on the frame.
+fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = data_range(values)?;
     // A flat range still needs a width to draw on.
     let pad = if hi > lo {
         0.04 * (hi - lo)
@@ -217,8 +221,8 @@ pub fn scatter(
     let root = canvas(path, SIZE);
     let caption = match colour {
         Colour::Value(label, v) => {
-            let (lo, hi) = range(keep.iter().map(|&i| v[i])).unwrap_or((0.0, 0.0));
-            format!("{title}  (colour: {label}, {lo:.3} dark to {hi:.3} light)")
+            let (lo, hi) = data_range(keep.iter().map(|&i| v[i])).unwrap_or((0.0, 0.0));
+            format!("{title}  (colour: {label}, {lo:.4} dark to {hi:.4} light)")
         }
         _ => title.to_string(),
     };
@@ -268,10 +272,10 @@ pub fn scatter(
             legend(&mut chart, path)?;
         }
         Colour::Value(_, v) => {
-            let (lo, hi) = range(keep.iter().map(|&i| v[i])).unwrap_or((0.0, 1.0));
+            let (lo, hi) = data_range(keep.iter().map(|&i| v[i])).unwrap_or((0.0, 1.0));
             chart
                 .draw_series(keep.iter().map(|&i| {
-                    let f = if v[i].is_finite() {
+                    let f = if v[i].is_finite() && hi > lo {
                         ((v[i] - lo) / (hi - lo)).clamp(0.0, 1.0)
                     } else {
                         0.0
@@ -480,6 +484,15 @@ fn line_chart(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_colour_scale_states_the_datas_range_not_the_axis_padding() {
+        let v = [2.0, 5.0, 3.0, f64::NAN];
+        assert_eq!(data_range(v.into_iter()), Some((2.0, 5.0)));
+        let (lo, hi) = range(v.into_iter()).unwrap();
+        assert!(lo < 2.0 && hi > 5.0, "axes are padded");
+        assert_eq!(data_range([f64::NAN].into_iter()), None);
+    }
 
     #[test]
     fn counts_are_labelled_as_whole_numbers() {
