@@ -50,7 +50,16 @@ pub fn run(
     let columns = table_columns(study, &inputs, &combos, &jobs, &results);
     let table = write_table(&dir, ENVELOPE_FILE, &columns, &metadata(study, &search))
         .context("writing envelope.parquet")?;
-    let figure = draw(study, &inputs, &combos, &jobs, &results, limit_g, &dir)?;
+    let figure = draw(
+        study,
+        &inputs,
+        &combos,
+        &jobs,
+        &results,
+        limit_g,
+        (lo, hi),
+        &dir,
+    )?;
 
     let count = |s: EnvelopeStatus| results.iter().filter(|r| r.status == s).count();
     println!(
@@ -181,6 +190,7 @@ fn draw(
     jobs: &[(usize, usize)],
     results: &[EnvelopeResult],
     limit_g: f64,
+    v_range: (f64, f64),
     dir: &Path,
 ) -> Result<std::path::PathBuf> {
     let varying: Vec<usize> = (0..inputs.len())
@@ -210,26 +220,23 @@ fn draw(
     };
     let split = groups.len() > 1 && groups.len() <= 8;
     let mut lines = Vec::new();
+    let mut lines_drawn = 0;
     for (m, model) in study.models().iter().enumerate() {
         for g in if split { groups.clone() } else { vec![None] } {
-            let mut pts: Vec<(f64, f64)> = jobs
-                .iter()
-                .zip(results)
-                .filter(|((c, mm), _)| {
-                    *mm == m && (!split || group_of(&combos[*c].1).map(f64::to_bits) == g)
-                })
-                .map(|((c, _), r)| {
-                    (
-                        x_of(&combos[*c].1),
-                        r.v_max_m_s
-                            .filter(|_| {
-                                matches!(r.status, EnvelopeStatus::Ok | EnvelopeStatus::NoneExceed)
-                            })
-                            .unwrap_or(f64::NAN),
-                    )
-                })
-                .collect();
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let of_status = |wanted: EnvelopeStatus, y: &dyn Fn(&EnvelopeResult) -> f64| {
+                let mut pts: Vec<(f64, f64)> = jobs
+                    .iter()
+                    .zip(results)
+                    .filter(|((c, mm), r)| {
+                        *mm == m
+                            && r.status == wanted
+                            && (!split || group_of(&combos[*c].1).map(f64::to_bits) == g)
+                    })
+                    .map(|((c, _), r)| (x_of(&combos[*c].1), y(r)))
+                    .collect();
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                pts
+            };
             let label = match (split, g) {
                 (true, Some(bits)) => format!(
                     "{model}, {} = {:.4}",
@@ -238,11 +245,36 @@ fn draw(
                 ),
                 _ => model.clone(),
             };
-            lines.push(Line {
-                label,
-                x: pts.iter().map(|p| p.0).collect(),
-                y: pts.iter().map(|p| p.1).collect(),
-            });
+            let colour = Some(lines_drawn);
+            lines_drawn += 1;
+            let mut push = |label: String, pts: Vec<(f64, f64)>, markers_only: bool| {
+                if !pts.is_empty() {
+                    lines.push(Line {
+                        label,
+                        x: pts.iter().map(|p| p.0).collect(),
+                        y: pts.iter().map(|p| p.1).collect(),
+                        markers_only,
+                        colour,
+                    });
+                }
+            };
+            // The envelope: found velocities, and the range's top where none exceeds (the
+            // velocity reported there, a lower bound of the true one).
+            let mut curve = of_status(EnvelopeStatus::Ok, &|r| r.v_max_m_s.unwrap_or(f64::NAN));
+            curve.extend(of_status(EnvelopeStatus::NoneExceed, &|_| v_range.1));
+            curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+            push(label.clone(), curve, false);
+            // The combinations the search could only bound, at the ends of the range.
+            push(
+                format!("{label}: none exceeds (at the top: a lower bound)"),
+                of_status(EnvelopeStatus::NoneExceed, &|_| v_range.1),
+                true,
+            );
+            push(
+                format!("{label}: every velocity exceeds (at the bottom)"),
+                of_status(EnvelopeStatus::AllExceed, &|_| v_range.0),
+                true,
+            );
         }
     }
     let x_label = varying
@@ -251,18 +283,7 @@ fn draw(
             axis_label(inputs[k].column())
         });
     let out = dir.join(ENVELOPE_FIGURE);
-    let top = results
-        .iter()
-        .any(|r| r.status == EnvelopeStatus::NoneExceed);
-    let title = format!(
-        "{}: largest contact velocity with peak_g <= {limit_g} g{}",
-        study.name(),
-        if top {
-            " (points at the range top are lower bounds)"
-        } else {
-            ""
-        }
-    );
+    let title = format!("{}: largest safe V0, peak_g <= {limit_g} g", study.name());
     splash_plot::lines(&out, &title, &x_label, &axis_label("v_max_m_s"), &lines).with_context(
         || {
             format!(

@@ -69,6 +69,8 @@ fn figure(model: &str, h: &[Sample]) -> Vec<Panel> {
         label: label.to_string(),
         x: t.clone(),
         y: h.iter().map(|s| f(s).unwrap_or(f64::NAN)).collect(),
+        markers_only: false,
+        colour: None,
     };
     let mut accel = vec![line(model, &|s| Some(s.accel_g))];
     if h.iter().any(|s| s.rigid_accel_g.is_some()) {

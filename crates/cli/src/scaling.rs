@@ -135,11 +135,15 @@ pub fn scaling(
                 label: "measured".into(),
                 x: x.clone(),
                 y: points.iter().map(|p| p.speedup).collect(),
+                markers_only: false,
+                colour: None,
             },
             Line {
                 label: "ideal".into(),
                 x: x.clone(),
                 y: x.iter().map(|t| t / first).collect(),
+                markers_only: false,
+                colour: None,
             },
         ],
     )

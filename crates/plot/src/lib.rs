@@ -375,8 +375,14 @@ pub struct Line {
     pub label: String,
     /// Abscissae.
     pub x: Vec<f64>,
-    /// Ordinates (non-finite values break the line).
+    /// Ordinates (points with a non-finite value are left out).
     pub y: Vec<f64>,
+    /// Markers alone, no line between them (points that are not a curve, such as the
+    /// combinations an envelope could only bound).
+    pub markers_only: bool,
+    /// The palette colour to draw it in (lines of one model share one); `None`: its place
+    /// among the lines.
+    pub colour: Option<usize>,
 }
 
 /// A family of lines with markers on a shared pair of axes (envelopes, time histories).
@@ -459,7 +465,7 @@ fn line_chart(
     };
     let mut chart = frame(area, path, caption, xr, yr, x_label, y_label)?;
     for (k, line) in lines.iter().enumerate() {
-        let c = Palette99::pick(k).to_rgba();
+        let c = Palette99::pick(line.colour.unwrap_or(k)).to_rgba();
         let segs: Vec<(f64, f64)> = line
             .x
             .iter()
@@ -467,6 +473,14 @@ fn line_chart(
             .zip(line.y.iter().copied())
             .filter(|(x, y)| x.is_finite() && y.is_finite())
             .collect();
+        if line.markers_only {
+            chart
+                .draw_series(segs.iter().map(|&p| TriangleMarker::new(p, 7, c.filled())))
+                .map_err(|e| draw_err(path, e))?
+                .label(line.label.clone())
+                .legend(move |(lx, ly)| TriangleMarker::new((lx + 10, ly), 7, c.filled()));
+            continue;
+        }
         chart
             .draw_series(LineSeries::new(segs.clone(), c.stroke_width(2)))
             .map_err(|e| draw_err(path, e))?
@@ -574,6 +588,8 @@ mod tests {
                 label: "one".into(),
                 x: x.clone(),
                 y,
+                markers_only: false,
+                colour: None,
             }],
         )
         .unwrap();
@@ -583,6 +599,8 @@ mod tests {
             label: label.into(),
             x: x.clone(),
             y,
+            markers_only: false,
+            colour: None,
         };
         panels(
             &p,
