@@ -6,16 +6,7 @@ mod common;
 use common::{root, scratch, splash, text};
 
 fn run(study: &str, out: &std::path::Path, extra: &[&str]) -> std::process::Output {
-    let path = root().join("studies").join(study);
-    let mut args = vec![
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ];
-    args.extend_from_slice(extra);
-    splash(&args)
+    common::run_quiet(&root().join("studies").join(study), out, extra)
 }
 
 #[test]

@@ -28,15 +28,7 @@ fn write(dir: &Path, text: &str) -> std::path::PathBuf {
 }
 
 fn run(study: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
-    let mut args = vec![
-        "run",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ];
-    args.extend_from_slice(extra);
-    splash(&args)
+    common::run_quiet(study, out, extra)
 }
 
 #[test]
