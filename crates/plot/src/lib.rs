@@ -186,8 +186,45 @@ fn count_label(v: f64) -> String {
 
 /// The legend of a chart's labelled series.
 fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, path: &Path) -> Result<(), PlotError> {
+    legend_at(chart, path, SeriesLabelPosition::MiddleRight)
+}
+
+/// The corner of the axes (x range `xr`, y range `yr`) where the fewest of `points` fall, so
+/// that a legend drawn there covers as little of the curves as can be.
+fn emptiest_corner(
+    points: impl Iterator<Item = (f64, f64)>,
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> SeriesLabelPosition {
+    // A legend takes about the right 45 % and the top or bottom 35 % of the axes.
+    let mut counts = [0usize; 4]; // upper right, upper left, lower right, lower left
+    for (x, y) in points {
+        let fx = (x - xr.0) / (xr.1 - xr.0);
+        let fy = (y - yr.0) / (yr.1 - yr.0);
+        let (right, left, top, bottom) = (fx > 0.55, fx < 0.45, fy > 0.65, fy < 0.35);
+        counts[0] += usize::from(right && top);
+        counts[1] += usize::from(left && top);
+        counts[2] += usize::from(right && bottom);
+        counts[3] += usize::from(left && bottom);
+    }
+    let corners = [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ];
+    let best = (0..4).min_by_key(|&k| counts[k]).expect("four corners");
+    corners[best].clone()
+}
+
+fn legend_at<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    path: &Path,
+    at: SeriesLabelPosition,
+) -> Result<(), PlotError> {
     chart
         .configure_series_labels()
+        .position(at)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .label_font(("sans-serif", 18))
@@ -492,7 +529,18 @@ fn line_chart(
                 .map_err(|e| draw_err(path, e))?;
         }
     }
-    legend(&mut chart, path)
+    // Lines are where the reader looks: the legend goes where they are not.
+    let at = emptiest_corner(
+        lines.iter().flat_map(|l| {
+            l.x.iter()
+                .copied()
+                .zip(l.y.iter().copied())
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+        }),
+        xr,
+        yr,
+    );
+    legend_at(&mut chart, path, at)
 }
 
 #[cfg(test)]
@@ -506,6 +554,18 @@ mod tests {
         let (lo, hi) = range(v.into_iter()).unwrap();
         assert!(lo < 2.0 && hi > 5.0, "axes are padded");
         assert_eq!(data_range([f64::NAN].into_iter()), None);
+    }
+
+    #[test]
+    fn the_legend_goes_to_the_corner_the_curves_leave_empty() {
+        // A curve rising from lower left to upper right leaves the upper left and lower
+        // right; of these the first in the order tried.
+        let rising = (0..=10).map(|i| (i as f64, i as f64));
+        let at = emptiest_corner(rising, (0.0, 10.0), (0.0, 10.0));
+        assert!(matches!(at, SeriesLabelPosition::UpperLeft), "{at:?}");
+        let falling = (0..=10).map(|i| (i as f64, 10.0 - i as f64));
+        let at = emptiest_corner(falling, (0.0, 10.0), (0.0, 10.0));
+        assert!(matches!(at, SeriesLabelPosition::UpperRight), "{at:?}");
     }
 
     #[test]
