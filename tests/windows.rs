@@ -123,3 +123,32 @@ fn check_says_which_window_each_model_uses() {
     let fixed = crew("[solver]\nt_end = \"150 ms\"\n");
     assert!(fixed.windows()[1].1.starts_with("t_end = 150 ms, fixed"));
 }
+
+/// A run's time history is drawn over the window its outputs came from: its largest
+/// deceleration is the record's peak_g, however long the window had to grow (drop 3 of the
+/// thesis peaks at 29 ms, after the first 15 ms window).
+#[test]
+fn a_history_covers_the_window_its_peak_came_from() {
+    let study = Study::from_path(&root().join("studies/bingman-drop-tests.toml")).unwrap();
+    let mut extended = 0;
+    for (name, model) in study.models().iter().zip(study.built_models()) {
+        for i in 0..study.n_points() {
+            let case = study.point(i);
+            let record = model.run(&case).unwrap();
+            let history = model.history(&case, 4001).unwrap().unwrap();
+            let (peak, t_peak) = (record.peak_g.unwrap(), record.t_peak_s.unwrap());
+            let end = history.last().unwrap().t_s;
+            assert!(
+                end >= t_peak,
+                "{name} point {i}: history ends at {end} s, peak at {t_peak} s"
+            );
+            let drawn = history.iter().map(|s| s.accel_g).fold(f64::MIN, f64::max);
+            assert!(
+                (drawn - peak).abs() <= 0.01 * peak,
+                "{name} point {i}: the history's largest {drawn} g against peak_g {peak} g"
+            );
+            extended += usize::from(t_peak > 0.015);
+        }
+    }
+    assert!(extended > 0, "some peak comes after the first window");
+}

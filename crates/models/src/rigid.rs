@@ -51,8 +51,24 @@ impl Model for Rigid {
     fn run(&self, case: &Case) -> Result<Record, RunError> {
         run_rigid(case, self.theory, &self.solver)
     }
+    /// Over the window the run's peak settles in (the first one when it is complete there;
+    /// the last one tried when the run is truncated).
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
-        rigid_history(case, self.theory, &self.solver, n).map(Some)
+        let mut last = self.solver.t_end_s;
+        let settled = if self.solver.rigid_method == RigidMethod::Converged {
+            self.solver
+                .settled(|t_end| {
+                    last = t_end;
+                    let p = RigidProblem::new(case, self.theory, &self.solver.over(t_end))?;
+                    let (record, at_end) = general_record(&p, case)?;
+                    Ok((record, at_end.map(|a| a / G0)))
+                })
+                .map(|(_, t_end)| t_end)
+        } else {
+            Ok(self.solver.t_end_s)
+        };
+        let t_end = settled.unwrap_or(last);
+        rigid_history(case, self.theory, &self.solver.over(t_end), n).map(Some)
     }
     fn validity(&self, case: &Case) -> Option<String> {
         crate::settings::compressible(case)

@@ -216,15 +216,24 @@ impl SolverSettings {
     /// the cap) and [`Window::Fixed`] makes the run `truncated`.
     pub fn windowed(
         &self,
-        mut attempt: impl FnMut(f64) -> Result<(Record, Option<f64>), RunError>,
+        attempt: impl FnMut(f64) -> Result<(Record, Option<f64>), RunError>,
     ) -> Result<Record, RunError> {
+        self.settled(attempt).map(|(record, _)| record)
+    }
+
+    /// As [`SolverSettings::windowed`], with the window (its end, s) the record is over, so
+    /// that a run's time history can be drawn over the same window as its outputs.
+    pub fn settled(
+        &self,
+        mut attempt: impl FnMut(f64) -> Result<(Record, Option<f64>), RunError>,
+    ) -> Result<(Record, f64), RunError> {
         let mut first: Option<Record> = None;
         let mut last = (self.t_end_s, f64::NAN);
         for t_end in self.windows() {
             let (record, unpassed) = attempt(t_end)?;
             let Some(mine) = first.take() else {
                 match unpassed {
-                    None => return Ok(record),
+                    None => return Ok((record, t_end)),
                     Some(g) => {
                         (last, first) = ((t_end, g), Some(record));
                         continue;
@@ -239,8 +248,10 @@ impl SolverSettings {
                 .t_peak_s
                 .is_some_and(|t| t < self.t_end_s * (1.0 - 1e-9));
             return match (mine.peak_g, record.peak_g) {
-                (Some(a), Some(b)) if inside && (b - a).abs() <= SAME_PEAK * b.abs() => Ok(mine),
-                _ if self.window == Window::Auto => Ok(record),
+                (Some(a), Some(b)) if inside && (b - a).abs() <= SAME_PEAK * b.abs() => {
+                    Ok((mine, self.t_end_s))
+                }
+                _ if self.window == Window::Auto => Ok((record, t_end)),
                 (a, b) => Err(self.truncated_before(a, b, record.t_peak_s)),
             };
         }

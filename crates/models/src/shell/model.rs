@@ -99,8 +99,18 @@ impl Model for Shell {
             Ok((solution.record, solution.unpassed_g))
         })
     }
+    /// Over the window the run's outputs settled on (see `run`).
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
-        self.problem(case)?.history(n).map(Some)
+        let mut p = self.problem(case)?;
+        if !p.replica {
+            let (_, t_end) = self.solver.settled(|t_end| {
+                p.t_end = t_end;
+                let solution = p.solve()?;
+                Ok((solution.record, solution.unpassed_g))
+            })?;
+            p.t_end = t_end;
+        }
+        p.history(n).map(Some)
     }
     /// Incompressible (as the rigid models), and a thin shell: the shallow-shell stiffness
     /// (eq. 2.22-2.35) and p_cr (eq. 2.29) are stated for R/h of [`MIN_RADIUS_GAUGE`] and up.
