@@ -50,16 +50,7 @@ pub fn run(
     let columns = table_columns(study, &inputs, &combos, &jobs, &results);
     let table = write_table(&dir, ENVELOPE_FILE, &columns, &metadata(study, &search))
         .context("writing envelope.parquet")?;
-    let figure = draw(
-        study,
-        &inputs,
-        &combos,
-        &jobs,
-        &results,
-        limit_g,
-        (lo, hi),
-        &dir,
-    )?;
+    let figure = draw(study, &inputs, &combos, &jobs, &results, &search, &dir)?;
 
     let count = |s: EnvelopeStatus| results.iter().filter(|r| r.status == s).count();
     println!(
@@ -189,10 +180,10 @@ fn draw(
     combos: &[(u64, Case)],
     jobs: &[(usize, usize)],
     results: &[EnvelopeResult],
-    limit_g: f64,
-    v_range: (f64, f64),
+    search: &EnvelopeSearch,
     dir: &Path,
 ) -> Result<std::path::PathBuf> {
+    let (limit_g, v_range) = (search.limit_g, (search.v_min, search.v_max));
     let varying: Vec<usize> = (0..inputs.len())
         .filter(|&k| {
             let mut v = combos
