@@ -26,7 +26,7 @@ fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 /// How many directories the crate of `file` sits below the repository root: a path built on
-/// `CARGO_MANIFEST_DIR` may climb that many `../` and no more.
+/// the crate manifest directory may climb that many parent directories and no more.
 fn depth_of_manifest(root: &Path, file: &Path) -> usize {
     let rel = file.strip_prefix(root).unwrap();
     match rel
@@ -49,20 +49,25 @@ fn no_source_reads_outside_the_repository() {
         sources(&root.join(dir), &mut files);
     }
     assert!(files.len() > 50, "found only {} source files", files.len());
-    let this = Path::new(file!()).file_name().unwrap();
+    // The sibling folder a developer's checkout sits beside, named in parts so that this file
+    // (which is read too) does not itself spell the paths it looks for.
+    let sibling = ["sha", "red"].concat();
+    let outside: Vec<String> = [
+        format!("../{sibling}"),
+        format!("{sibling}/data"),
+        format!("{sibling}/seeds"),
+    ]
+    .into();
     let mut found = Vec::new();
     for file in &files {
-        if file.file_name() == Some(this) {
-            continue; // it names the patterns it looks for
-        }
         let Ok(text) = std::fs::read_to_string(file) else {
             continue;
         };
         let allowed = depth_of_manifest(root, file);
         for (i, line) in text.lines().enumerate() {
             let at = format!("{}:{}", file.strip_prefix(root).unwrap().display(), i + 1);
-            for outside in ["../shared", "shared/data", "shared/seeds"] {
-                if line.contains(outside) {
+            for outside in &outside {
+                if line.contains(outside.as_str()) {
                     found.push(format!("{at}: names {outside}: {}", line.trim()));
                 }
             }
