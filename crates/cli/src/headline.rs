@@ -9,7 +9,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use serde_json::{Value, json};
 use splash_core::Status;
-use splash_output::{Column, read_columns};
+use splash_output::{Column, read_columns, status_column};
 
 /// What the headline says of one model.
 #[derive(Clone, Debug, PartialEq)]
@@ -56,7 +56,7 @@ impl Headline {
         sobol: Option<&Path>,
     ) -> Result<Headline> {
         let mut names = vec!["model", "output", "p50", "p95", "p99", "max", "min"];
-        let counts: Vec<String> = Status::ALL.iter().map(|s| format!("n_{s}")).collect();
+        let counts: Vec<String> = Status::ALL.map(status_column).to_vec();
         names.extend(counts.iter().map(String::as_str));
         names.extend(["exceed_limit_g", "exceed_p", "exceed_p_lo", "exceed_p_hi"]);
         let cols = read_columns(summary, &names)
@@ -76,7 +76,7 @@ impl Headline {
             if models.last().is_none_or(|m| m.model != model[i]) {
                 models.push(ModelHeadline {
                     model: model[i].clone(),
-                    by_status: Status::ALL.map(|s| (s, u(&format!("n_{s}"), i))).to_vec(),
+                    by_status: Status::ALL.map(|s| (s, u(&status_column(s), i))).to_vec(),
                     peak_g: None,
                     exceedance: None,
                     min_buckling_margin: None,

@@ -54,20 +54,15 @@ impl Model for Rigid {
     /// Over the window the run's peak settles in (the first one when it is complete there;
     /// the last one tried when the run is truncated).
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
-        let mut last = self.solver.t_end_s;
-        let settled = if self.solver.rigid_method == RigidMethod::Converged {
-            self.solver
-                .settled(|t_end| {
-                    last = t_end;
-                    let p = RigidProblem::new(case, self.theory, &self.solver.over(t_end))?;
-                    let (record, at_end) = general_record(&p, case)?;
-                    Ok((record, at_end.map(|a| a / G0)))
-                })
-                .map(|(_, t_end)| t_end)
-        } else {
-            Ok(self.solver.t_end_s)
+        let t_end = match self.solver.rigid_method {
+            RigidMethod::Converged => {
+                let p = RigidProblem::new(case, self.theory, &self.solver)?;
+                let mut last = self.solver.t_end_s;
+                let settled = settle_general(p, case, self.theory, &self.solver, &mut |t| last = t);
+                settled.map_or(last, |(_, t_end)| t_end)
+            }
+            RigidMethod::BingmanFd => self.solver.t_end_s,
         };
-        let t_end = settled.unwrap_or(last);
         rigid_history(case, self.theory, &self.solver.over(t_end), n).map(Some)
     }
     fn validity(&self, case: &Case) -> Option<String> {
@@ -490,9 +485,23 @@ pub fn run_rigid(case: &Case, theory: Theory, solver: &SolverSettings) -> Result
             return Ok(sphere_record(&p, &cf, case));
         }
     }
+    settle_general(p, case, theory, solver, &mut |_| {}).map(|(record, _)| record)
+}
+
+/// The general path over the windows of `solver` ([`SolverSettings::settled`]), starting from
+/// `p`, the first window's problem; the record and the window's end it came from.
+/// `on_window` hears each window's end as it is tried.
+fn settle_general(
+    p: RigidProblem,
+    case: &Case,
+    theory: Theory,
+    solver: &SolverSettings,
+    on_window: &mut dyn FnMut(f64),
+) -> Result<(Record, f64), RunError> {
     // The first window is `p`'s own; each later one needs its own footprints (their depth).
     let mut first = Some(p);
-    solver.windowed(|t_end| {
+    solver.settled(|t_end| {
+        on_window(t_end);
         let p = match first.take() {
             Some(p) => p,
             None => RigidProblem::new(case, theory, &solver.over(t_end))?,

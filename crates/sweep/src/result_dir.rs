@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use splash_output::{RUNS_FILE, SOBOL_FILE, SUMMARY_FILE, read_metadata};
+use splash_output::{RUNS_FILE, RunsFooter, SOBOL_FILE, SUMMARY_FILE};
 
 use crate::SweepError;
 use crate::piece::STUDY_HASH_KEY;
@@ -43,11 +43,8 @@ pub fn recorded_hashes(dir: &Path) -> Vec<(PathBuf, Option<String>)> {
         .map(|name| dir.join(name))
         .filter(|path| path.exists())
         .map(|path| {
-            let hash = read_metadata(&path).ok().and_then(|kv| {
-                kv.into_iter()
-                    .find(|(k, _)| k == STUDY_HASH_KEY)
-                    .map(|(_, v)| v)
-            });
+            let footer = RunsFooter::read(&path).ok();
+            let hash = footer.and_then(|f| f.get(STUDY_HASH_KEY).map(str::to_owned));
             (path, hash)
         })
         .collect()

@@ -93,22 +93,13 @@ impl Model for Shell {
         if p.replica {
             return p.record();
         }
-        self.solver.windowed(|t_end| {
-            p.t_end = t_end;
-            let solution = p.solve()?;
-            Ok((solution.record, solution.unpassed_g))
-        })
+        settle(&self.solver, &mut p).map(|(record, _)| record)
     }
     /// Over the window the run's outputs settled on (see `run`).
     fn history(&self, case: &Case, n: usize) -> Result<Option<Vec<Sample>>, RunError> {
         let mut p = self.problem(case)?;
         if !p.replica {
-            let (_, t_end) = self.solver.settled(|t_end| {
-                p.t_end = t_end;
-                let solution = p.solve()?;
-                Ok((solution.record, solution.unpassed_g))
-            })?;
-            p.t_end = t_end;
+            p.t_end = settle(&self.solver, &mut p)?.1;
         }
         p.history(n).map(Some)
     }
@@ -135,6 +126,16 @@ impl Model for Shell {
         // Measured: about 30 us a run at the default tolerance and t_end = 15 ms.
         3e-5
     }
+}
+
+/// The converged record of `p` over the windows of `solver` ([`SolverSettings::settled`]),
+/// and the window's end it came from.
+fn settle(solver: &SolverSettings, p: &mut ShellProblem) -> Result<(Record, f64), RunError> {
+    solver.settled(|t_end| {
+        p.t_end = t_end;
+        let solution = p.solve()?;
+        Ok((solution.record, solution.unpassed_g))
+    })
 }
 
 /// The smallest radius-to-gauge ratio R/h the shell models' thin-shell theory is stated for.

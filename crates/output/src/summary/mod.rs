@@ -25,6 +25,7 @@ mod tests;
 
 use stats::Stats;
 use table::SummaryRows;
+pub use table::status_column;
 
 /// Settings of the summary.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -14,7 +14,7 @@ use crate::read::N_STATUSES;
 use crate::{OutputError, SUMMARY_FILE};
 
 /// The summary's count of a model's runs of status `st`: `n_ok`, `n_invalid`, ...
-pub(super) fn status_column(st: Status) -> String {
+pub fn status_column(st: Status) -> String {
     format!("n_{}", st.as_str())
 }
 

@@ -114,26 +114,49 @@ pub(crate) fn parse(
         notes,
         list_file,
     };
-    let coverage = surrogate_coverage(&study);
+    let sample = Sample::of(&study);
+    let coverage = surrogate_coverage(&study, &sample);
     study.notes.extend(coverage);
-    let outside = validity_notes(&study);
+    let outside = validity_notes(&study, &sample);
     study.notes.extend(outside);
     Ok(study)
+}
+
+/// Up to [`COVERAGE_SAMPLE`] evenly spaced design points, computed once for the notes that
+/// look at the design before anything runs.
+struct Sample {
+    /// (point index, its case).
+    points: Vec<(u64, Case)>,
+    /// How the notes name them: all the design's points, or a sample of them.
+    what: &'static str,
+}
+
+impl Sample {
+    fn of(study: &Study) -> Sample {
+        let n = study.n_points();
+        let sample = n.min(COVERAGE_SAMPLE);
+        Sample {
+            points: (0..sample)
+                .map(|k| (k as u128 * n as u128 / sample as u128) as u64)
+                .map(|i| (i, study.point(i)))
+                .collect(),
+            what: if sample < n {
+                "sampled design points"
+            } else {
+                "design points"
+            },
+        }
+    }
 }
 
 /// For each model, the design points (of up to [`COVERAGE_SAMPLE`] evenly spaced) outside its
 /// stated range of validity (`Model::validity`), said up front; their rows stay `ok` and carry
 /// the reason as their message.
-fn validity_notes(study: &Study) -> Vec<String> {
-    let n = study.n_points();
-    let sample = n.min(COVERAGE_SAMPLE);
-    let points: Vec<(u64, Case)> = (0..sample)
-        .map(|k| (k as u128 * n as u128 / sample as u128) as u64)
-        .map(|i| (i, study.point(i)))
-        .collect();
+fn validity_notes(study: &Study, sample: &Sample) -> Vec<String> {
     let mut notes = Vec::new();
     for (name, model) in study.models().iter().zip(study.built_models()) {
-        let mut outside = points
+        let mut outside = sample
+            .points
             .iter()
             .filter_map(|(i, c)| model.validity(c).map(|why| (*i, why)));
         let Some((first, why)) = outside.next() else {
@@ -141,13 +164,10 @@ fn validity_notes(study: &Study) -> Vec<String> {
         };
         let count = 1 + outside.count();
         notes.push(format!(
-            "{name}: {count} of {sample} {} are outside its stated range (e.g. point {first}: \
+            "{name}: {count} of {} {} are outside its stated range (e.g. point {first}: \
              {why}); their rows stay ok, with the reason as their message",
-            if sample < n {
-                "sampled design points"
-            } else {
-                "design points"
-            },
+            sample.points.len(),
+            sample.what,
             why = why.trim_start_matches("outside the model's stated range: ")
         ));
     }
@@ -157,7 +177,7 @@ fn validity_notes(study: &Study) -> Vec<String> {
 /// Design points (of up to [`COVERAGE_SAMPLE`] evenly spaced) outside the training box of
 /// the study's surrogate, said up front: their runs will be `invalid`, and the summary's
 /// exceedance describes the others only.
-fn surrogate_coverage(study: &Study) -> Option<String> {
+fn surrogate_coverage(study: &Study, sample: &Sample) -> Option<String> {
     let fit = study.settings.surrogate.as_ref()?;
     let readers: Vec<&str> = study
         .models()
@@ -168,28 +188,21 @@ fn surrogate_coverage(study: &Study) -> Option<String> {
     if readers.is_empty() {
         return None;
     }
-    let n = study.n_points();
-    let sample = n.min(COVERAGE_SAMPLE);
     let mut outside = 0u64;
     let mut example = None;
-    for k in 0..sample {
-        let i = (k as u128 * n as u128 / sample as u128) as u64;
-        if let Err(e) = fit.factors(&study.point(i)) {
+    for (i, case) in &sample.points {
+        if let Err(e) = fit.factors(case) {
             outside += 1;
             example.get_or_insert(format!("point {i}: {e}"));
         }
     }
     let example = example?;
-    let points = if sample < n {
-        "sampled design points"
-    } else {
-        "design points"
-    };
+    let (total, points) = (sample.points.len(), sample.what);
     Some(format!(
-        "{outside} of {sample} {points} ({:.1} %) are outside the training box of {}'s \
+        "{outside} of {total} {points} ({:.1} %) are outside the training box of {}'s \
          surrogate (e.g. {example}): those runs will be invalid, counted in the summary's \
          n_invalid and left out of its exceedance",
-        100.0 * outside as f64 / sample as f64,
+        100.0 * outside as f64 / total as f64,
         readers.join(" and ")
     ))
 }
