@@ -36,3 +36,23 @@ pub fn time_runs(
         })
     });
 }
+
+/// As [`time_runs`], with the cases handed to `run_batch` in batches of the model's size, as
+/// the runner hands them (named `name`-batched).
+#[allow(dead_code)] // each bench binary compiles this module and uses what it needs
+pub fn time_batches(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    model: &dyn Model,
+    cases: &[Case],
+) {
+    g.throughput(Throughput::Elements(cases.len() as u64));
+    let id = format!("{name}-batched");
+    g.bench_with_input(BenchmarkId::from_parameter(id), cases, |b, cases| {
+        b.iter(|| {
+            for batch in cases.chunks(model.batch().max(1)) {
+                black_box(model.run_batch(black_box(batch)));
+            }
+        })
+    });
+}

@@ -43,6 +43,17 @@ pub trait Model: Send + Sync {
     fn name(&self) -> &'static str;
     /// Run one case.
     fn run(&self, case: &Case) -> Result<Record, RunError>;
+    /// Run several cases: the records `run` gives for each, in order. A model that integrates
+    /// several runs at once (in SIMD lanes) overrides it, and [`Model::batch`]; the default
+    /// runs them one by one.
+    fn run_batch(&self, cases: &[Case]) -> Vec<Result<Record, RunError>> {
+        cases.iter().map(|c| self.run(c)).collect()
+    }
+    /// How many cases `run_batch` wants at once to gain from batching; 1 (the default) where
+    /// it does not batch, and a runner then calls `run`.
+    fn batch(&self) -> usize {
+        1
+    }
     /// Rough wall time of one run of `case` on one core, s: the runner sizes its chunks, and a
     /// sweep its durable parts, from it, so that progress is reported often and a kill loses
     /// little for slow models while overhead stays small for fast ones. It never affects

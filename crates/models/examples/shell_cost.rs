@@ -11,23 +11,36 @@ use splash_models::{Case, Model, Shell, ShellOptions, SolverSettings};
 
 fn main() {
     if std::env::args().nth(1).as_deref() == Some("--time") {
-        // Best of 7 passes over the cases at the default tolerance, one thread.
+        // Best of 7 passes over the cases at the default tolerance, one thread: one run at a
+        // time, then batches of the model's size (in SIMD lanes).
         let cases = drop_test_shells(240);
         let model = Shell::CENTRE_OF_GRAVITY;
-        let mut best = f64::INFINITY;
-        for _ in 0..7 {
-            let t = std::time::Instant::now();
-            for _ in 0..20 {
-                for c in &cases {
-                    std::hint::black_box(model.run(std::hint::black_box(c)).ok());
+        let time = |batched: bool| {
+            let mut best = f64::INFINITY;
+            for _ in 0..7 {
+                let t = std::time::Instant::now();
+                for _ in 0..20 {
+                    if batched {
+                        for b in cases.chunks(model.batch()) {
+                            std::hint::black_box(model.run_batch(std::hint::black_box(b)));
+                        }
+                    } else {
+                        for c in &cases {
+                            std::hint::black_box(model.run(std::hint::black_box(c)).ok());
+                        }
+                    }
                 }
+                best = best.min(t.elapsed().as_secs_f64());
             }
-            best = best.min(t.elapsed().as_secs_f64());
-        }
-        println!(
-            "shell-2dof: {:.1} k runs/s",
             20.0 * cases.len() as f64 / best / 1e3
-        );
+        };
+        let only = std::env::args().nth(2);
+        if only.as_deref() != Some("batched") {
+            println!("shell-2dof: {:.1} k runs/s one by one", time(false));
+        }
+        if only.as_deref() != Some("alone") {
+            println!("shell-2dof: {:.1} k runs/s batched", time(true));
+        }
         return;
     }
     let rtols: Vec<f64> = std::env::args()

@@ -173,6 +173,10 @@ where
     P: Fn(u64) -> Case + Sync,
 {
     let n_models = plan.models.len() as u64;
+    let batch = plan.models.iter().map(|m| m.batch()).max().unwrap_or(1);
+    if batch > 1 {
+        return run_chunk_batched(plan, runs, batch as u64);
+    }
     runs.into_par_iter()
         .map_init(
             || None::<(u64, Case, InputValues)>,
@@ -193,6 +197,79 @@ where
         .collect()
 }
 
+/// The rows of `runs` when a model batches ([`Model::batch`]): blocks of `batch` points
+/// over the pool; in each, every model's runs of the block in one `run_batch` (one by one for
+/// a model that does not batch). A batched record is the one `run` gives, so the rows are
+/// those of the per-run path; `elapsed_s` is the batch's time shared out evenly.
+fn run_chunk_batched<P>(plan: &Plan<'_, P>, runs: Range<u64>, batch: u64) -> Vec<Row>
+where
+    P: Fn(u64) -> Case + Sync,
+{
+    let n_models = plan.models.len() as u64;
+    let (first, last) = (runs.start / n_models, (runs.end - 1) / n_models);
+    let blocks: Vec<Vec<Row>> = (first..=last)
+        .step_by(batch as usize)
+        .collect::<Vec<u64>>()
+        .into_par_iter()
+        .map(|p0| {
+            let points: Vec<u64> = (p0..(p0 + batch).min(last + 1)).collect();
+            let cases: Vec<Case> = points.iter().map(|&p| (plan.point)(p)).collect();
+            let mut by_model: Vec<Vec<Option<Row>>> = Vec::with_capacity(plan.models.len());
+            for (m, model) in plan.models.iter().enumerate() {
+                let wanted: Vec<usize> = (0..points.len())
+                    .filter(|&i| runs.contains(&(points[i] * n_models + m as u64)))
+                    .collect();
+                let mut rows: Vec<Option<Row>> = (0..points.len()).map(|_| None).collect();
+                if model.batch() > 1 {
+                    let picked: Vec<Case> = wanted.iter().map(|&i| cases[i].clone()).collect();
+                    let started = Instant::now();
+                    let records = run_batch_guarded(*model, &picked);
+                    let each = started.elapsed().as_secs_f64() / picked.len().max(1) as f64;
+                    for (&i, outcome) in wanted.iter().zip(records) {
+                        let inputs = InputValues::of(&cases[i]);
+                        let row = as_row(
+                            *model, &cases[i], inputs, outcome, points[i], m as u32, n_models,
+                        );
+                        rows[i] = Some(Row {
+                            elapsed_s: each,
+                            ..row
+                        });
+                    }
+                } else {
+                    for &i in &wanted {
+                        let inputs = InputValues::of(&cases[i]);
+                        rows[i] = Some(run_one(
+                            *model, &cases[i], inputs, points[i], m as u32, n_models,
+                        ));
+                    }
+                }
+                by_model.push(rows);
+            }
+            // Run_id order: point by point, model by model.
+            let mut out = Vec::with_capacity(points.len() * plan.models.len());
+            for i in 0..points.len() {
+                for rows in by_model.iter_mut() {
+                    out.extend(rows[i].take());
+                }
+            }
+            out
+        })
+        .collect();
+    blocks.into_iter().flatten().collect()
+}
+
+/// `run_batch` of `model` on `cases`, each record guarded as [`run_guarded`] guards one: a
+/// panic inside the batch runs the cases again one by one, so that only the case that
+/// panicked fails.
+pub fn run_batch_guarded(model: &dyn Model, cases: &[Case]) -> Vec<Result<Record, RunError>> {
+    match catch_unwind(AssertUnwindSafe(|| model.run_batch(cases))) {
+        Ok(records) if records.len() == cases.len() => {
+            records.into_iter().map(|r| r.and_then(finite)).collect()
+        }
+        _ => cases.iter().map(|c| run_guarded(model, c)).collect(),
+    }
+}
+
 /// One run of `model` on `case`, guarded: a panic inside the model becomes
 /// `RunError::Failed` with its message, and an ok record with a non-finite output is a
 /// divergence, not a number.
@@ -211,10 +288,15 @@ pub fn run_guarded(model: &dyn Model, case: &Case) -> Result<Record, RunError> {
             )))
         }
     };
-    outcome.and_then(|rec| match rec.first_non_finite() {
+    outcome.and_then(finite)
+}
+
+/// An ok record with a non-finite output is a divergence, not a number.
+fn finite(rec: Record) -> Result<Record, RunError> {
+    match rec.first_non_finite() {
         Some((output, v)) => Err(RunError::Diverged(format!("{output} came out {v}"))),
         None => Ok(rec),
-    })
+    }
 }
 
 /// One run as a row ([`run_guarded`]): the model's error becomes the row's status and
@@ -230,6 +312,30 @@ pub fn run_one(
     let started = Instant::now();
     let outcome = run_guarded(model, case);
     let elapsed_s = started.elapsed().as_secs_f64();
+    Row {
+        elapsed_s,
+        ..as_row(
+            model,
+            case,
+            inputs,
+            outcome,
+            point_id,
+            model_index,
+            n_models,
+        )
+    }
+}
+
+/// The row of a run's outcome (no elapsed time yet).
+fn as_row(
+    model: &dyn Model,
+    case: &Case,
+    inputs: InputValues,
+    outcome: Result<Record, RunError>,
+    point_id: u64,
+    model_index: u32,
+    n_models: u64,
+) -> Row {
     let (status, message, record) = match outcome {
         Ok(rec) => (Status::Ok, model.validity(case), rec),
         Err(e) => (e.status(), Some(e.to_string()), Record::default()),
@@ -242,7 +348,7 @@ pub fn run_one(
         message,
         inputs,
         record,
-        elapsed_s,
+        elapsed_s: 0.0,
     }
 }
 
@@ -397,5 +503,68 @@ mod tests {
         };
         assert_eq!(go(1), go(2));
         assert_eq!(go(1), go(3));
+    }
+
+    /// `Panics` that takes its cases in batches of 7 (and panics for the whole batch where
+    /// one case would).
+    struct Batches;
+    impl Model for Batches {
+        fn name(&self) -> &'static str {
+            "batches"
+        }
+        fn run(&self, case: &Case) -> Result<Record, RunError> {
+            PANICS.run(case)
+        }
+        fn run_batch(&self, cases: &[Case]) -> Vec<Result<Record, RunError>> {
+            cases.iter().map(|c| PANICS.run(c)).collect()
+        }
+        fn batch(&self) -> usize {
+            7
+        }
+    }
+    static BATCHES: Batches = Batches;
+
+    /// A model that batches gives the rows the per-run path gives (the panicking case alone
+    /// failed), beside models that do not, over ranges that start and end inside points.
+    #[test]
+    fn batched_rows_are_the_per_run_rows() {
+        let key = |rows: Vec<Row>| {
+            rows.into_iter()
+                .map(|r| (r.run_id, r.point_id, r.model, r.status, r.message, r.record))
+                .collect::<Vec<_>>()
+        };
+        let prev = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let go = |models: &[&dyn Model], ranges: &[Range<u64>]| {
+            let plan = Plan {
+                models,
+                n_points: 500,
+                point,
+                stop: None,
+            };
+            key(run_ranges(&plan, ranges, Collect::default(), &mut |_| {})
+                .unwrap()
+                .0
+                .0)
+        };
+        let ranges = [0..1, 4..200, 301..302, 640..1500];
+        let batched = go(&[VK, &BATCHES, WAGNER], &ranges);
+        let alone = go(&[VK, &PANICS, WAGNER], &ranges);
+        std::panic::set_hook(prev);
+        assert_eq!(batched.len(), 1 + 196 + 1 + 860);
+        let names = |rows: &Vec<_>| {
+            rows.iter()
+                .map(|r: &(u64, u64, u32, Status, Option<String>, Record)| {
+                    r.4.clone().map(|m| m.replace("batches", "panics"))
+                })
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(names(&batched), names(&alone));
+        let strip = |rows: Vec<(u64, u64, u32, Status, Option<String>, Record)>| {
+            rows.into_iter()
+                .map(|r| (r.0, r.1, r.2, r.3, r.5))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(strip(batched), strip(alone));
     }
 }

@@ -19,9 +19,13 @@
 use std::ops::ControlFlow;
 
 mod dense;
+mod lanes;
+mod real;
 mod tableau;
 
 pub use dense::{Dense, Step};
+pub use lanes::{Lanes, dop853_lanes};
+pub use real::{F64x4, Real};
 
 /// Why an integration stopped short of its end.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -91,13 +95,27 @@ pub struct Stats {
     pub rhs_evals: u32,
 }
 
+/// A right-hand side f(t, y), for the stages: a closure, or a type whose evaluation must be
+/// inlined into them (`#[inline(always)]` on its `eval`; a closure's call is inlined only where
+/// the optimiser finds it small, and the lanes' is not).
+pub(crate) trait Rhs<R, const N: usize> {
+    fn eval(&self, t: R, y: &[R; N]) -> [R; N];
+}
+
+impl<R, const N: usize, F: Fn(R, &[R; N]) -> [R; N]> Rhs<R, N> for F {
+    #[inline(always)]
+    fn eval(&self, t: R, y: &[R; N]) -> [R; N] {
+        self(t, y)
+    }
+}
+
 /// y + h * sum(a_j k_j), component-wise: term by term, so that each is one vector operation.
 #[inline(always)]
-fn axpy<const N: usize, const M: usize>(
-    y: &[f64; N],
-    h: f64,
-    terms: [(f64, &[f64; N]); M],
-) -> [f64; N] {
+fn axpy<R: Real, const N: usize, const M: usize>(
+    y: &[R; N],
+    h: R,
+    terms: [(f64, &[R; N]); M],
+) -> [R; N] {
     let mut out = *y;
     for (a, k) in terms {
         let ha = h * a;
@@ -125,7 +143,7 @@ const FAC_MAX: f64 = 6.0;
 /// step ends exactly at t_end. `h0` is the first trial step; the controller corrects a poor
 /// guess within a few rejections. An accepted step costs 12 evaluations of f (12 stages, the
 /// last reused as the next step's first; its dense output 3 more, counted by the caller), a
-/// rejected one 11.
+/// rejected one 11. [`dop853_lanes`] takes the same steps for four problems at once.
 ///
 /// ```
 /// use splash_models::ode::{dop853, Tolerance};
@@ -147,65 +165,154 @@ pub fn dop853<const N: usize>(
     tol: &Tolerance<N>,
     mut on_step: impl FnMut(&Step<N>, &[f64; N]) -> ControlFlow<()>,
 ) -> Result<Stats, OdeError> {
-    let mut stats = Stats::default();
-    let (mut t, mut y) = (t0, y0);
-    let mut k1 = f(t, &y);
-    stats.rhs_evals += 1;
-    if !finite(&k1) || !finite(&y) {
-        return Err(OdeError::NonFinite { t });
+    let k1 = f(t0, &y0);
+    let mut p = Progress::new(t0, y0, k1, t_end, h0, tol)?;
+    while let Some((h, t1)) = p.plan()? {
+        let k = stages(&f, p.t, &p.y, h, t1, &p.k1);
+        let (y1, err) = trial(&p.y, h, &p.k1, &k, &p.peak, tol.rtol, &tol.atol);
+        let Some(fac11) = p.judge(&k.k12, &y1, err, eighth_root(err)) else {
+            continue;
+        };
+        let k13 = f(t1, &y1);
+        let Some(step) = p.accept(h, t1, y1, &k, k13, fac11) else {
+            continue;
+        };
+        if on_step(&step, &p.y).is_break() {
+            break;
+        }
     }
-    let span = t_end - t0;
-    let mut ctl = Controller {
-        h: h0.min(tol.h_max).min(span),
-        last_rejected: false,
-        non_finite: false,
-    };
-    let mut peak = y.map(f64::abs);
-    while t < t_end {
-        if stats.accepted + stats.rejected >= tol.max_steps {
+    Ok(p.stats)
+}
+
+/// One integration between its steps: where it is, its controller and its effort. The scalar
+/// loop and each lane of [`dop853_lanes`] carry one, and take every decision through it, so
+/// that a lane steps exactly as the scalar loop would.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Progress<const N: usize> {
+    pub(crate) t: f64,
+    pub(crate) y: [f64; N],
+    /// f(t, y): the first stage of the next step.
+    pub(crate) k1: [f64; N],
+    /// The largest |y_i| so far.
+    pub(crate) peak: [f64; N],
+    t_end: f64,
+    span: f64,
+    ctl: Controller,
+    pub(crate) stats: Stats,
+    h_max: f64,
+    max_steps: u32,
+}
+
+impl<const N: usize> Progress<N> {
+    /// At (t0, y0) with k1 = f(t0, y0) (one evaluation, counted here), to integrate to t_end
+    /// from a first trial step h0.
+    pub(crate) fn new(
+        t0: f64,
+        y0: [f64; N],
+        k1: [f64; N],
+        t_end: f64,
+        h0: f64,
+        tol: &Tolerance<N>,
+    ) -> Result<Progress<N>, OdeError> {
+        if !finite(&k1) || !finite(&y0) {
+            return Err(OdeError::NonFinite { t: t0 });
+        }
+        let span = t_end - t0;
+        Ok(Progress {
+            t: t0,
+            y: y0,
+            k1,
+            peak: y0.map(f64::abs),
+            t_end,
+            span,
+            ctl: Controller {
+                h: h0.min(tol.h_max).min(span),
+                last_rejected: false,
+                non_finite: false,
+            },
+            stats: Stats {
+                rhs_evals: 1,
+                ..Stats::default()
+            },
+            h_max: tol.h_max,
+            max_steps: tol.max_steps,
+        })
+    }
+
+    /// The next trial step (h, t1), the last one ending on t_end exactly; `None` at t_end.
+    #[inline(always)]
+    pub(crate) fn plan(&mut self) -> Result<Option<(f64, f64)>, OdeError> {
+        let t = self.t;
+        if t >= self.t_end {
+            return Ok(None);
+        }
+        if self.stats.accepted + self.stats.rejected >= self.max_steps {
             return Err(OdeError::TooManySteps {
                 t,
-                max_steps: tol.max_steps,
+                max_steps: self.max_steps,
             });
         }
-        let last = t + 1.01 * ctl.h >= t_end;
+        let last = t + 1.01 * self.ctl.h >= self.t_end;
         if last {
-            ctl.h = t_end - t;
+            self.ctl.h = self.t_end - t;
         }
-        let h = ctl.h;
-        if h <= 8.0 * f64::EPSILON * t.abs().max(span) {
-            return Err(if ctl.non_finite {
+        let h = self.ctl.h;
+        if h <= 8.0 * f64::EPSILON * t.abs().max(self.span) {
+            return Err(if self.ctl.non_finite {
                 OdeError::NonFinite { t }
             } else {
                 OdeError::StepSizeTooSmall { t, h }
             });
         }
-        let t1 = if last { t_end } else { t + h };
-        let k = stages(&f, t, &y, h, t1, &k1);
-        stats.rhs_evals += 11;
-        let (y1, err) = trial(&y, h, &k1, &k, &peak, tol);
-        let ok = finite(&k.k12) && finite(&y1);
+        Ok(Some((h, if last { self.t_end } else { t + h })))
+    }
+
+    /// The error test of a trial step (eleven evaluations, counted here), given its error
+    /// and [`eighth_root`] of it: that root where it passes, `None` where the step is
+    /// rejected (and shrunk).
+    #[inline(always)]
+    pub(crate) fn judge(
+        &mut self,
+        k12: &[f64; N],
+        y1: &[f64; N],
+        err: f64,
+        fac11: f64,
+    ) -> Option<f64> {
+        self.stats.rhs_evals += 11;
+        let ok = finite(k12) && finite(y1);
         if !ok || !err.is_finite() {
-            ctl.reject_non_finite(&mut stats);
-            continue;
+            self.ctl.reject_non_finite(&mut self.stats);
+            return None;
         }
-        // err^(1/8): three square roots.
-        let fac11 = err.sqrt().sqrt().sqrt();
         if err > 1.0 {
-            ctl.reject(fac11, &mut stats);
-            continue;
+            self.ctl.reject(fac11, &mut self.stats);
+            return None;
         }
-        let k13 = f(t1, &y1);
-        stats.rhs_evals += 1;
+        Some(fac11)
+    }
+
+    /// Take a step that passed its error test, given f at its end (one evaluation, counted
+    /// here): the accepted step, or `None` where that evaluation was not finite (rejected).
+    #[inline(always)]
+    pub(crate) fn accept(
+        &mut self,
+        h: f64,
+        t1: f64,
+        y1: [f64; N],
+        k: &Stages<f64, N>,
+        k13: [f64; N],
+        fac11: f64,
+    ) -> Option<Step<N>> {
+        self.stats.rhs_evals += 1;
         if !finite(&k13) {
-            ctl.reject_non_finite(&mut stats);
-            continue;
+            self.ctl.reject_non_finite(&mut self.stats);
+            return None;
         }
-        for i in 0..N {
-            peak[i] = peak[i].max(y1[i].abs());
+        for (p, y) in self.peak.iter_mut().zip(&y1) {
+            *p = p.max(y.abs());
         }
-        let fac = ctl.accepted_divisor(fac11);
-        stats.accepted += 1;
+        let fac = self.ctl.accepted_divisor(fac11);
+        self.stats.accepted += 1;
         let Stages {
             k6,
             k7,
@@ -214,70 +321,85 @@ pub fn dop853<const N: usize>(
             k10,
             k11,
             k12,
-        } = k;
+        } = *k;
         let step = Step {
-            t0: t,
+            t0: self.t,
             h,
-            y0: y,
+            y0: self.y,
             y1,
-            k: [k1, k6, k7, k8, k9, k10, k11, k12, k13],
+            k: [self.k1, k6, k7, k8, k9, k10, k11, k12, k13],
         };
-        t = t1;
-        y = y1;
-        k1 = k13;
-        ctl.last_rejected = false;
-        if on_step(&step, &y).is_break() {
-            break;
-        }
-        ctl.h = (h / fac).min(tol.h_max);
+        self.t = t1;
+        self.y = y1;
+        self.k1 = k13;
+        self.ctl.last_rejected = false;
+        self.ctl.h = (h / fac).min(self.h_max);
+        Some(step)
     }
-    Ok(stats)
 }
 
 /// The stages of a DOP853 step past the first that its solution, its error estimate and its
 /// dense output read (k2 to k5 only feed the later stages).
-struct Stages<const N: usize> {
-    k6: [f64; N],
-    k7: [f64; N],
-    k8: [f64; N],
-    k9: [f64; N],
-    k10: [f64; N],
-    k11: [f64; N],
-    k12: [f64; N],
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Stages<R, const N: usize> {
+    k6: [R; N],
+    k7: [R; N],
+    k8: [R; N],
+    k9: [R; N],
+    k10: [R; N],
+    k11: [R; N],
+    k12: [R; N],
+}
+
+impl<V: Real, const N: usize> Stages<V, N> {
+    /// Lane `i` of every stage.
+    #[inline(always)]
+    fn lane(&self, i: usize) -> Stages<f64, N> {
+        let l = |k: &[V; N]| -> [f64; N] { std::array::from_fn(|j| k[j].lane(i)) };
+        Stages {
+            k6: l(&self.k6),
+            k7: l(&self.k7),
+            k8: l(&self.k8),
+            k9: l(&self.k9),
+            k10: l(&self.k10),
+            k11: l(&self.k11),
+            k12: l(&self.k12),
+        }
+    }
 }
 
 /// Stages 2 to 12 of the step h from (t, y) whose first stage is k1; the twelfth is taken at
 /// t1, which is t_end itself on the last step so that the step ends there exactly. Eleven
 /// evaluations of f.
 #[inline(always)]
-fn stages<const N: usize>(
-    f: &impl Fn(f64, &[f64; N]) -> [f64; N],
-    t: f64,
-    y: &[f64; N],
-    h: f64,
-    t1: f64,
-    k1: &[f64; N],
-) -> Stages<N> {
+fn stages<R: Real, const N: usize>(
+    f: &impl Rhs<R, N>,
+    t: R,
+    y: &[R; N],
+    h: R,
+    t1: R,
+    k1: &[R; N],
+) -> Stages<R, N> {
     use tableau::*;
-    let k2 = f(t + C2 * h, &axpy(y, h, [(A21, k1)]));
-    let k3 = f(t + C3 * h, &axpy(y, h, [(A31, k1), (A32, &k2)]));
-    let k4 = f(t + C4 * h, &axpy(y, h, [(A41, k1), (A43, &k3)]));
-    let k5 = f(t + C5 * h, &axpy(y, h, [(A51, k1), (A53, &k3), (A54, &k4)]));
-    let k6 = f(t + C6 * h, &axpy(y, h, [(A61, k1), (A64, &k4), (A65, &k5)]));
-    let k7 = f(
-        t + C7 * h,
+    let k2 = f.eval(t + h * C2, &axpy(y, h, [(A21, k1)]));
+    let k3 = f.eval(t + h * C3, &axpy(y, h, [(A31, k1), (A32, &k2)]));
+    let k4 = f.eval(t + h * C4, &axpy(y, h, [(A41, k1), (A43, &k3)]));
+    let k5 = f.eval(t + h * C5, &axpy(y, h, [(A51, k1), (A53, &k3), (A54, &k4)]));
+    let k6 = f.eval(t + h * C6, &axpy(y, h, [(A61, k1), (A64, &k4), (A65, &k5)]));
+    let k7 = f.eval(
+        t + h * C7,
         &axpy(y, h, [(A71, k1), (A74, &k4), (A75, &k5), (A76, &k6)]),
     );
-    let k8 = f(
-        t + C8 * h,
+    let k8 = f.eval(
+        t + h * C8,
         &axpy(
             y,
             h,
             [(A81, k1), (A84, &k4), (A85, &k5), (A86, &k6), (A87, &k7)],
         ),
     );
-    let k9 = f(
-        t + C9 * h,
+    let k9 = f.eval(
+        t + h * C9,
         &axpy(
             y,
             h,
@@ -291,8 +413,8 @@ fn stages<const N: usize>(
             ],
         ),
     );
-    let k10 = f(
-        t + C10 * h,
+    let k10 = f.eval(
+        t + h * C10,
         &axpy(
             y,
             h,
@@ -307,8 +429,8 @@ fn stages<const N: usize>(
             ],
         ),
     );
-    let k11 = f(
-        t + C11 * h,
+    let k11 = f.eval(
+        t + h * C11,
         &axpy(
             y,
             h,
@@ -324,7 +446,7 @@ fn stages<const N: usize>(
             ],
         ),
     );
-    let k12 = f(
+    let k12 = f.eval(
         t1,
         &axpy(
             y,
@@ -354,17 +476,18 @@ fn stages<const N: usize>(
 }
 
 /// The eighth-order end state of the trial step h from y, and Hairer's error norm of it (the
-/// fifth-order estimate damped by the third-order one, each component against its
-/// `Tolerance`, whose size counts this step's ends); at most 1 passes.
+/// fifth-order estimate damped by the third-order one, each component against the tolerance
+/// `atol[i] + rtol * size`, whose size counts this step's ends); at most 1 passes.
 #[inline(always)]
-fn trial<const N: usize>(
-    y: &[f64; N],
-    h: f64,
-    k1: &[f64; N],
-    k: &Stages<N>,
-    peak: &[f64; N],
-    tol: &Tolerance<N>,
-) -> ([f64; N], f64) {
+fn trial<R: Real, const N: usize>(
+    y: &[R; N],
+    h: R,
+    k1: &[R; N],
+    k: &Stages<R, N>,
+    peak: &[R; N],
+    rtol: R,
+    atol: &[R; N],
+) -> ([R; N], R) {
     use tableau::*;
     let Stages {
         k6,
@@ -375,42 +498,49 @@ fn trial<const N: usize>(
         k11,
         k12,
     } = k;
-    let mut slope = [0.0; N];
+    let zero = R::splat(0.0);
+    let mut slope = [zero; N];
     let mut y1 = *y;
-    let (mut err5, mut err3) = (0.0, 0.0);
+    let (mut err5, mut err3) = (zero, zero);
     for i in 0..N {
-        slope[i] = B1 * k1[i]
-            + B6 * k6[i]
-            + B7 * k7[i]
-            + B8 * k8[i]
-            + B9 * k9[i]
-            + B10 * k10[i]
-            + B11 * k11[i]
-            + B12 * k12[i];
+        slope[i] = k1[i] * B1
+            + k6[i] * B6
+            + k7[i] * B7
+            + k8[i] * B8
+            + k9[i] * B9
+            + k10[i] * B10
+            + k11[i] * B11
+            + k12[i] * B12;
         y1[i] = y[i] + h * slope[i];
         let size = peak[i].max(y[i].abs()).max(y1[i].abs());
-        let sc = tol.atol[i] + tol.rtol * size;
-        let e3 = slope[i] - BH1 * k1[i] - BH2 * k9[i] - BH3 * k12[i];
-        let e5 = ER1 * k1[i]
-            + ER6 * k6[i]
-            + ER7 * k7[i]
-            + ER8 * k8[i]
-            + ER9 * k9[i]
-            + ER10 * k10[i]
-            + ER11 * k11[i]
-            + ER12 * k12[i];
+        let sc = atol[i] + rtol * size;
+        let e3 = slope[i] - k1[i] * BH1 - k9[i] * BH2 - k12[i] * BH3;
+        let e5 = k1[i] * ER1
+            + k6[i] * ER6
+            + k7[i] * ER7
+            + k8[i] * ER8
+            + k9[i] * ER9
+            + k10[i] * ER10
+            + k11[i] * ER11
+            + k12[i] * ER12;
         err3 += (e3 / sc) * (e3 / sc);
         err5 += (e5 / sc) * (e5 / sc);
     }
-    let mut deno = err5 + 0.01 * err3;
-    if deno <= 0.0 {
-        deno = 1.0;
-    }
-    let err = h * err5 * (1.0 / (N as f64 * deno)).sqrt();
+    let deno = err5 + err3 * 0.01;
+    let deno = R::pick(deno.le(zero), || R::splat(1.0), || deno);
+    let err = h * err5 * (R::splat(1.0) / (deno * N as f64)).sqrt();
     (y1, err)
 }
 
+/// err^(1/8), the controller's factor: three square roots (taken in lanes by the batched
+/// integrator, where their latency would otherwise be paid lane after lane).
+#[inline(always)]
+fn eighth_root<R: Real>(err: R) -> R {
+    err.sqrt().sqrt().sqrt()
+}
+
 /// The step size between steps, and why the last trial failed.
+#[derive(Clone, Copy, Debug)]
 struct Controller {
     h: f64,
     last_rejected: bool,

@@ -118,6 +118,13 @@ impl Model for Shell {
         }
         settle(&self.solver, &mut p).map(|(record, _)| record)
     }
+    /// Four runs at a time in SIMD lanes, each record the one `run` gives (`shell::batch`).
+    fn run_batch(&self, cases: &[Case]) -> Vec<Result<Record, RunError>> {
+        self.batch_records(cases)
+    }
+    fn batch(&self) -> usize {
+        if self.crew.is_some() { 1 } else { BATCH }
+    }
     /// The response at every sample it was driven by: the window's accepted steps, then the
     /// integration's past it.
     fn crew_history(&self, case: &Case) -> Result<Option<Vec<CrewSample>>, RunError> {
@@ -173,6 +180,10 @@ fn settle(solver: &SolverSettings, p: &mut ShellProblem) -> Result<(Record, f64)
         Ok((solution.record, solution.unpassed_g))
     })
 }
+
+/// Cases a runner hands `run_batch` at once: enough that the four lanes stay full while
+/// runs of different lengths end and are replaced.
+const BATCH: usize = 64;
 
 /// Why the thesis replica gives no crew response.
 pub const REPLICA_CREW: &str = "the crew response ([crew]) is followed past the model's window, \

@@ -4,7 +4,7 @@
 use std::ops::ControlFlow;
 
 use crate::body::Body;
-use crate::ode::{self, OdeError, Stats, Step, Tolerance};
+use crate::ode::{self, OdeError, Real, Stats, Step, Tolerance};
 use crate::rigid::{RigidProblem, Theory, shock_duration_s, shock_pressure};
 use crate::settings::{ShellMass, ShellOptions, ShellStiffness, SolverSettings};
 use crate::shell::stiffness::{self, StiffnessLaw};
@@ -18,47 +18,45 @@ use super::{Formulation, ShellPoint, ShellSolution};
 /// The wetted footprint of the shell's spherical bottom, r(y)^2, which is also the loaded circle
 /// of radius c = r of the spring laws (eq. 2.33-2.34) and the pressure's area.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Wetted {
+pub enum Wetted<R = f64> {
     /// r^2 = 2 R y - y^2 (eq. 2.6, SPEC "Definitions"), held from `rim_depth` on: the equator of
     /// a sphere, the base of a capsule, where the flow separates (as `Footprints` has it).
     Segment {
         /// Sphere radius R, m.
-        radius: f64,
+        radius: R,
         /// Depth at which the footprint stops growing, m.
-        rim_depth: f64,
+        rim_depth: R,
     },
     /// r^2 = 2 R y, the 1967 program's small-depth form (not held).
     Paraboloid {
         /// Sphere radius R, m.
-        radius: f64,
+        radius: R,
     },
 }
 
-impl Wetted {
+impl<R: Real> Wetted<R> {
     /// r^2 at depth y >= 0, m^2.
     #[inline(always)]
-    pub fn r2(&self, y: f64) -> f64 {
+    pub fn r2(&self, y: R) -> R {
+        let zero = R::splat(0.0);
         match *self {
             Wetted::Segment { radius, rim_depth } => {
-                let y = y.clamp(0.0, rim_depth);
-                y * (2.0 * radius - y)
+                let y = y.clamp(zero, rim_depth);
+                y * (radius * 2.0 - y)
             }
-            Wetted::Paraboloid { radius } => 2.0 * radius * y.max(0.0),
+            Wetted::Paraboloid { radius } => radius * 2.0 * y.max(zero),
         }
     }
 
     /// d(r^2)/dy at depth y, m.
     #[inline(always)]
-    pub fn dr2(&self, y: f64) -> f64 {
+    pub fn dr2(&self, y: R) -> R {
+        let zero = R::splat(0.0);
         match *self {
             Wetted::Segment { radius, rim_depth } => {
-                if y < rim_depth {
-                    2.0 * (radius - y.max(0.0))
-                } else {
-                    0.0
-                }
+                R::pick(y.lt(rim_depth), || (radius - y.max(zero)) * 2.0, || zero)
             }
-            Wetted::Paraboloid { radius } => 2.0 * radius,
+            Wetted::Paraboloid { radius } => radius * 2.0,
         }
     }
 }
@@ -187,7 +185,7 @@ impl ShellProblem {
         })
     }
 
-    fn tolerance(&self) -> Tolerance<4> {
+    pub(super) fn tolerance(&self) -> Tolerance<4> {
         // Floors far below anything the error test meets after the first step: lengths against
         // the travel V0 t_end, the impulse against M V0.
         let travel = self.v0 * self.t_end;
@@ -489,7 +487,7 @@ fn check_replica(case: &Case, opts: &ShellOptions) -> Result<(), RunError> {
     Ok(())
 }
 
-fn diverged(e: OdeError) -> RunError {
+pub(super) fn diverged(e: OdeError) -> RunError {
     RunError::Diverged(format!(
         "shell model integration failed: {e} (t is s = sqrt(time / 1 s) there)"
     ))

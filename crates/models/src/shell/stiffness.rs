@@ -11,6 +11,7 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_8, PI, SQRT_2};
 
+use crate::ode::Real;
 use crate::settings::ShellStiffness;
 
 /// Euler's constant gamma.
@@ -85,16 +86,17 @@ pub fn bracket(mu: f64) -> f64 {
     }
 }
 
-/// The spring law of one shell: K as a function of the footprint radius c.
+/// The spring law of one shell: K as a function of the footprint radius c (`StiffnessLaw<V>` of
+/// a lane type: one shell's law of one kind per lane).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StiffnessLaw {
+pub struct StiffnessLaw<R = f64> {
     kind: ShellStiffness,
     /// pi E h / R^2: K = this * c^2 (eq. 2.33), N/m^3.
-    membrane: f64,
+    membrane: R,
     /// Point-load stiffness of eq. 2.35, N/m.
-    concentrated: f64,
+    concentrated: R,
     /// mu per metre of c: (12 (1 - nu^2))^(1/4) / sqrt(R h) (eq. 2.24), 1/m.
-    mu_per_c: f64,
+    mu_per_c: R,
 }
 
 impl StiffnessLaw {
@@ -107,6 +109,11 @@ impl StiffnessLaw {
             concentrated: 4.0 * youngs * gauge * gauge / ((3.0 * one_nu2).sqrt() * radius),
             mu_per_c: (12.0 * one_nu2).sqrt().sqrt() / (radius * gauge).sqrt(),
         }
+    }
+
+    /// Which law.
+    pub fn kind(&self) -> ShellStiffness {
+        self.kind
     }
 
     /// The point-load stiffness K_{c=0} of eq. 2.35, N/m.
@@ -123,15 +130,39 @@ impl StiffnessLaw {
         }
     }
 
+    /// The law in every lane of `V`.
+    pub fn splat<V: Real>(&self) -> StiffnessLaw<V> {
+        StiffnessLaw {
+            kind: self.kind,
+            membrane: V::splat(self.membrane),
+            concentrated: V::splat(self.concentrated),
+            mu_per_c: V::splat(self.mu_per_c),
+        }
+    }
+}
+
+impl<V: Real> StiffnessLaw<V> {
+    /// Lane `lane` becomes `law`, which must be of the same kind.
+    pub fn put(&mut self, lane: usize, law: &StiffnessLaw) {
+        assert_eq!(self.kind, law.kind, "lanes of one spring law");
+        self.membrane.set(lane, law.membrane);
+        self.concentrated.set(lane, law.concentrated);
+        self.mu_per_c.set(lane, law.mu_per_c);
+    }
+}
+
+impl<R: Real> StiffnessLaw<R> {
     /// K at footprint radius c (with c2 = c^2, which the caller has), N/m.
     #[inline]
-    pub fn at(&self, c: f64, c2: f64) -> f64 {
+    pub fn at(&self, c: R, c2: R) -> R {
         match self.kind {
             ShellStiffness::Eq234 => self.membrane * c2,
             ShellStiffness::MaxConcentrated => (self.membrane * c2).max(self.concentrated),
             // K = P / w0 = pi E h^2 / (sqrt(12 (1 - nu^2)) a B) = K_c (pi/8) / B: eq. 2.35 at
-            // c = 0, where B = pi/8.
-            ShellStiffness::Kelvin => self.concentrated * FRAC_PI_8 / bracket(self.mu_per_c * c),
+            // c = 0, where B = pi/8. The series has no lane form: lane by lane.
+            ShellStiffness::Kelvin => {
+                self.concentrated * FRAC_PI_8 / (self.mu_per_c * c).map(bracket)
+            }
         }
     }
 }
