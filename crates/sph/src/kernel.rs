@@ -7,6 +7,8 @@
 
 use std::f64::consts::PI;
 
+use splash_models::ode::Real;
+
 /// Which smoothing kernel the solver uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Kernel {
@@ -22,10 +24,10 @@ pub enum Kernel {
 
 /// A kernel with its smoothing length folded into its constants.
 pub trait KernelFn: Copy + Send + Sync {
-    /// W(r), 1/m^2.
-    fn w(&self, r: f64) -> f64;
+    /// W(r), 1/m^2 (of one distance, or of several in lanes).
+    fn w<R: Real>(&self, r: R) -> R;
     /// (dW/dr) / r, 1/m^4; zero outside the support.
-    fn grad_factor(&self, r: f64) -> f64;
+    fn grad_factor<R: Real>(&self, r: R) -> R;
 }
 
 /// Wendland C2 with constants for one smoothing length.
@@ -51,21 +53,24 @@ impl Wendland {
 
 impl KernelFn for Wendland {
     #[inline(always)]
-    fn w(&self, r: f64) -> f64 {
+    fn w<R: Real>(&self, r: R) -> R {
         let q = r * self.inv_h;
-        if q >= 2.0 {
-            return 0.0;
-        }
-        let s = 1.0 - 0.5 * q;
-        let s2 = s * s;
-        self.norm * s2 * s2 * (2.0 * q + 1.0)
+        R::pick(
+            q.lt(R::splat(2.0)),
+            || {
+                let s = R::splat(1.0) - q * 0.5;
+                let s2 = s * s;
+                s2 * self.norm * s2 * (q * 2.0 + 1.0)
+            },
+            || R::splat(0.0),
+        )
     }
 
     #[inline(always)]
-    fn grad_factor(&self, r: f64) -> f64 {
+    fn grad_factor<R: Real>(&self, r: R) -> R {
         // max() instead of a branch: zero outside the support without a misprediction.
-        let s = (1.0 - 0.5 * r * self.inv_h).max(0.0);
-        self.grad_norm * s * s * s
+        let s = (R::splat(1.0) - r * 0.5 * self.inv_h).max(R::splat(0.0));
+        s * self.grad_norm * s * s
     }
 }
 
@@ -91,30 +96,45 @@ impl CubicSpline {
 
 impl KernelFn for CubicSpline {
     #[inline(always)]
-    fn w(&self, r: f64) -> f64 {
+    fn w<R: Real>(&self, r: R) -> R {
         let q = r * self.inv_h;
-        if q < 1.0 {
-            self.norm * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
-        } else if q < 2.0 {
-            let s = 2.0 - q;
-            self.norm * 0.25 * s * s * s
-        } else {
-            0.0
-        }
+        let one = R::splat(1.0);
+        let two = R::splat(2.0);
+        R::pick(
+            q.lt(one),
+            || (one - q * 1.5 * q + q * 0.75 * q * q) * self.norm,
+            || {
+                R::pick(
+                    q.lt(two),
+                    || {
+                        let s = two - q;
+                        s * (self.norm * 0.25) * s * s
+                    },
+                    || R::splat(0.0),
+                )
+            },
+        )
     }
 
     #[inline(always)]
-    fn grad_factor(&self, r: f64) -> f64 {
+    fn grad_factor<R: Real>(&self, r: R) -> R {
         let q = r * self.inv_h;
-        if q < 1.0 {
+        let two = R::splat(2.0);
+        R::pick(
+            q.lt(R::splat(1.0)),
             // theta'(q)/q = -3 + 9/4 q: finite at q = 0, so no special case for r -> 0.
-            self.grad_norm * (-3.0 + 2.25 * q)
-        } else if q < 2.0 {
-            let s = 2.0 - q;
-            self.grad_norm * (-0.75 * s * s / q)
-        } else {
-            0.0
-        }
+            || (q * 2.25 - 3.0) * self.grad_norm,
+            || {
+                R::pick(
+                    q.lt(two),
+                    || {
+                        let s = two - q;
+                        (s * -0.75 * s / q) * self.grad_norm
+                    },
+                    || R::splat(0.0),
+                )
+            },
+        )
     }
 }
 

@@ -54,6 +54,8 @@ pub trait Real:
     fn eq(self, other: Self) -> Self::Mask;
     /// Both masks.
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// Whether the mask holds in any lane.
+    fn any(m: Self::Mask) -> bool;
     /// `yes()` where `m` holds, `no()` elsewhere: the scalar evaluates one, lanes both.
     fn pick(m: Self::Mask, yes: impl FnOnce() -> Self, no: impl FnOnce() -> Self) -> Self;
     /// `f` lane by lane.
@@ -110,6 +112,10 @@ impl Real for f64 {
     #[inline(always)]
     fn and(a: bool, b: bool) -> bool {
         a && b
+    }
+    #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
     }
     #[inline(always)]
     fn pick(m: bool, yes: impl FnOnce() -> f64, no: impl FnOnce() -> f64) -> f64 {
@@ -269,6 +275,10 @@ macro_rules! lanes_type {
             fn and(a: wide::$wide, b: wide::$wide) -> wide::$wide {
                 a & b
             }
+            #[inline(always)]
+            fn any(m: wide::$wide) -> bool {
+                m.any()
+            }
             /// Where every lane agrees, only that side is computed (the same lanes as the
             /// blend, for less work: a shell's damper, say, where no lane has one).
             #[inline(always)]
@@ -350,6 +360,7 @@ mod tests {
                     assert_eq!(holds(va.eq(vb)), a == b);
                     assert_eq!(holds(va.le(vb)), a <= b);
                     assert_eq!(holds(V::and(va.le(vb), va.eq(vb))), a == b);
+                    assert!(V::any(va.eq(va)) || a.is_nan());
                     assert!(same(va.map(f64::ln), a.ln()));
                 }
             }

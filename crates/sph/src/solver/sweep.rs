@@ -7,6 +7,7 @@ use crate::eos::EosEval;
 use crate::grid::{Grid, REACH, Stencil};
 use crate::kernel::KernelFn;
 use rayon::prelude::*;
+use splash_models::ode::{F64x4, Real};
 use std::ops::Range;
 
 /// Water-water pair sums of one particle, accumulated from both ends of each pair.
@@ -94,54 +95,165 @@ fn sweep<K: KernelFn, const DIFFUSE: bool, const REACT: bool>(
     acc: &mut Acc,
 ) {
     for r in ranges {
-        let n = r.len();
-        let (x, z) = (&v.x[r.clone()], &v.z[r.clone()]);
-        let (vx, vz) = (&v.vx[r.clone()], &v.vz[r.clone()]);
-        let (rho, pr) = (&v.rho[r.clone()], &v.pr[r.clone()]);
-        let (m, vol) = (&v.m[r.clone()], &v.vol[r]);
-        let (x, z, vx, vz) = (&x[..n], &z[..n], &vx[..n], &vz[..n]);
-        let (rho, pr, m, vol) = (&rho[..n], &pr[..n], &m[..n], &vol[..n]);
-        for j in 0..n {
-            let dx = pi.x - x[j];
-            let dz = pi.z - z[j];
-            let r2 = dx * dx + dz * dz;
-            // The particle itself needs no test: its separation is zero, and so is every term.
-            if r2 >= c.support2 {
+        let (start, n) = (r.start, r.len());
+        // Four neighbours at a time in lanes, as `band_sweep` takes its pairs (the same bits).
+        let mut q = 0;
+        while q < n {
+            let live = (n - q).min(4);
+            if start + q + 4 > v.x.len() {
+                let g = Gathered::<f64>::of::<K, DIFFUSE, REACT>(k, c, pi, v, start + q, 1, centre);
+                if let Some(g) = g {
+                    g.add_to::<DIFFUSE, REACT>(c, acc);
+                }
+                q += 1;
                 continue;
             }
-            let fw = k.grad_factor(r2.sqrt());
-            let vr = (pi.vx - vx[j]) * dx + (pi.vz - vz[j]) * dz;
-            // Artificial viscosity on approaching pairs only (vr < 0), without a branch (the
-            // sign of vr is a coin toss for the predictor) and with one division:
-            // d = 1 / ((r^2 + eta^2)(rho_i + rho_j)), mu = h vr (rho_i + rho_j) d,
-            // Pi = 2 (beta mu - alpha c0) h vr d.
-            let vneg = vr.min(0.0);
-            let rho_sum = pi.rho + rho[j];
-            let d = 1.0 / ((r2 + c.eta2) * rho_sum);
-            let mu = c.h * vneg * rho_sum * d;
-            let pij = pi.pr + pr[j] + 2.0 * (c.beta * mu - c.alpha_c0) * c.h * vneg * d;
-            acc.mu_max = acc.mu_max.max(-mu);
-            let s = m[j] * pij * fw;
-            acc.ax -= s * dx;
-            acc.az -= s * dz;
-            acc.div += vol[j] * vr * fw;
-            if DIFFUSE {
-                acc.diff += vol[j] * (rho[j] - pi.rho - c.kh * dz) * fw;
-            }
-            if c.axisym {
-                let w = vol[j] * k.w(r2.sqrt());
-                acc.sw += w;
-                if DIFFUSE {
-                    acc.hoop += w * vx[j] * x[j] / (x[j] * x[j] + c.r_min * c.r_min);
+            let g =
+                Gathered::<F64x4>::of::<K, DIFFUSE, REACT>(k, c, pi, v, start + q, live, centre);
+            if let Some(g) = g {
+                for l in 0..live {
+                    g.lane(l).add_to::<DIFFUSE, REACT>(c, acc);
                 }
             }
-            if REACT {
-                let fx = pi.big_m * s * dx;
-                let fz = pi.big_m * s * dz;
-                acc.fx += fx;
-                acc.fz += fz;
-                acc.tau += (x[j] - centre[0]) * fz - (z[j] - centre[1]) * fx;
+            q += live;
+        }
+    }
+}
+
+/// The terms a particle gathers from one neighbour, or from several in the lanes of `R`.
+#[derive(Clone, Copy)]
+struct Gathered<R> {
+    /// ax, az (to subtract), div, diff, sw, hoop, fx, fz, tau (to add).
+    terms: [R; 9],
+    /// mu, negated (0 outside the support).
+    mu: R,
+}
+
+/// `R` holding `a[j..]`, as many as it has lanes.
+#[inline(always)]
+fn lanes_of<R: Real>(a: &[f64], j: usize) -> R {
+    let mut out = R::splat(0.0);
+    for l in 0..R::LANES {
+        out.set(l, a[j + l]);
+    }
+    out
+}
+
+/// Which lanes are within the support and among the first `live`.
+#[inline(always)]
+fn live_inside<R: Real>(r2: R, support2: f64, live: usize) -> R::Mask {
+    let mut lane = R::splat(0.0);
+    for l in 0..R::LANES {
+        lane.set(l, l as f64);
+    }
+    R::and(r2.lt(R::splat(support2)), lane.lt(R::splat(live as f64)))
+}
+
+impl<R: Real> Gathered<R> {
+    /// The terms of `pi` with the particles of `v` from `j` on (the first `live` lanes);
+    /// `None` where none of those is within the support. A lane outside it has every term
+    /// zero.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn of<K: KernelFn, const DIFFUSE: bool, const REACT: bool>(
+        k: &K,
+        c: &Consts,
+        pi: &Probe,
+        v: &View,
+        j: usize,
+        live: usize,
+        centre: [f64; 2],
+    ) -> Option<Gathered<R>> {
+        let splat = R::splat;
+        let zero = splat(0.0);
+        let (x, z) = (lanes_of::<R>(v.x, j), lanes_of::<R>(v.z, j));
+        let dx = splat(pi.x) - x;
+        let dz = splat(pi.z) - z;
+        let r2 = dx * dx + dz * dz;
+        let inside = live_inside::<R>(r2, c.support2, live);
+        if !R::any(inside) {
+            return None;
+        }
+        let rr = r2.sqrt();
+        let fw = R::pick(inside, || k.grad_factor(rr), || zero);
+        let vx = lanes_of::<R>(v.vx, j);
+        let vr = (splat(pi.vx) - vx) * dx + (splat(pi.vz) - lanes_of::<R>(v.vz, j)) * dz;
+        let vneg = vr.min(zero);
+        let rho = lanes_of::<R>(v.rho, j);
+        let rho_sum = splat(pi.rho) + rho;
+        let d = splat(1.0) / ((r2 + c.eta2) * rho_sum);
+        let mu = vneg * c.h * rho_sum * d;
+        let pij = splat(pi.pr)
+            + lanes_of::<R>(v.pr, j)
+            + (mu * c.beta - c.alpha_c0) * 2.0 * c.h * vneg * d;
+        let sm = lanes_of::<R>(v.m, j) * pij * fw;
+        let vol = lanes_of::<R>(v.vol, j);
+        let mut terms = [
+            sm * dx,
+            sm * dz,
+            vol * vr * fw,
+            zero,
+            zero,
+            zero,
+            zero,
+            zero,
+            zero,
+        ];
+        if DIFFUSE {
+            terms[3] = vol * (rho - pi.rho - dz * c.kh) * fw;
+        }
+        if c.axisym {
+            let w = vol * R::pick(inside, || k.w(rr), || zero);
+            terms[4] = w;
+            if DIFFUSE {
+                terms[5] = w * vx * x / (x * x + c.r_min * c.r_min);
             }
+        }
+        if REACT {
+            let fx = sm * pi.big_m * dx;
+            let fz = sm * pi.big_m * dz;
+            terms[6] = fx;
+            terms[7] = fz;
+            terms[8] = (x - centre[0]) * fz - (z - centre[1]) * fx;
+        }
+        Some(Gathered {
+            terms,
+            mu: R::pick(inside, || -mu, || zero),
+        })
+    }
+
+    /// Lane `l` alone.
+    #[inline(always)]
+    fn lane(&self, l: usize) -> Gathered<f64> {
+        Gathered {
+            terms: self.terms.map(|v| v.lane(l)),
+            mu: self.mu.lane(l),
+        }
+    }
+}
+
+impl Gathered<f64> {
+    /// Into the particle's sums, in the order they were always added.
+    #[inline(always)]
+    fn add_to<const DIFFUSE: bool, const REACT: bool>(&self, c: &Consts, acc: &mut Acc) {
+        let t = &self.terms;
+        acc.mu_max = acc.mu_max.max(self.mu);
+        acc.ax -= t[0];
+        acc.az -= t[1];
+        acc.div += t[2];
+        if DIFFUSE {
+            acc.diff += t[3];
+        }
+        if c.axisym {
+            acc.sw += t[4];
+            if DIFFUSE {
+                acc.hoop += t[5];
+            }
+        }
+        if REACT {
+            acc.fx += t[6];
+            acc.fz += t[7];
+            acc.tau += t[8];
         }
     }
 }
@@ -237,49 +349,38 @@ fn band_sweep<K: KernelFn, const AXI: bool>(
         }
         for r in cells.forward(grid, i, xi, zi) {
             let (start, n) = (r.start, r.len());
-            let (x, z) = (&v.x[start..start + n], &v.z[start..start + n]);
-            let (vx, vz) = (&v.vx[start..start + n], &v.vz[start..start + n]);
-            let (rho, pr) = (&v.rho[start..start + n], &v.pr[start..start + n]);
-            let (m, vol) = (&v.m[start..start + n], &v.vol[start..start + n]);
             let out = &mut acc[start - offset..start - offset + n];
-            for q in 0..n {
-                let dx = xi - x[q];
-                let dz = zi - z[q];
-                let r2 = dx * dx + dz * dz;
-                if r2 >= c.support2 {
+            let me = Own {
+                x: xi,
+                z: zi,
+                vx: vxi,
+                vz: vzi,
+                rho: rhoi,
+                pr: pri,
+                m: mi,
+                vol: voli,
+                u: ui,
+            };
+            // Four pairs at a time in lanes (a last group of fewer with its other lanes shut,
+            // one by one only at the end of the arrays): the same operations per pair and the
+            // same order of accumulation as one by one, so the same bits.
+            let mut q = 0;
+            while q < n {
+                let live = (n - q).min(4);
+                if start + q + 4 > v.x.len() {
+                    if let Some(pair) = Pairs::<f64, AXI>::of(k, c, &me, v, start + q, 1, r_min2) {
+                        pair.add_to(&mut s, &mut out[q], &mut mu_max);
+                    }
+                    q += 1;
                     continue;
                 }
-                let rr = r2.sqrt();
-                let fw = k.grad_factor(rr);
-                let vr = (vxi - vx[q]) * dx + (vzi - vz[q]) * dz;
-                // Monaghan viscosity without a branch and with one division (see `sweep`).
-                let vneg = vr.min(0.0);
-                let rho_sum = rhoi + rho[q];
-                let d = 1.0 / ((r2 + c.eta2) * rho_sum);
-                let mu = c.h * vneg * rho_sum * d;
-                let pij = pri + pr[q] + 2.0 * (c.beta * mu - c.alpha_c0) * c.h * vneg * d;
-                mu_max = mu_max.max(-mu);
-                let g = pij * fw;
-                let (gx, gz) = (g * dx, g * dz);
-                let t = &mut out[q];
-                s.ax -= m[q] * gx;
-                s.az -= m[q] * gz;
-                t.ax += mi * gx;
-                t.az += mi * gz;
-                let vrf = vr * fw;
-                s.div += vol[q] * vrf;
-                t.div += voli * vrf;
-                let dd = (rho[q] - rhoi - c.kh * dz) * fw;
-                s.diff += vol[q] * dd;
-                t.diff -= voli * dd;
-                if AXI {
-                    let w = k.w(rr);
-                    let uj = vx[q] * x[q] / (x[q] * x[q] + r_min2);
-                    s.sw += vol[q] * w;
-                    t.sw += voli * w;
-                    s.hoop += vol[q] * w * uj;
-                    t.hoop += voli * w * ui;
+                let lanes = Pairs::<F64x4, AXI>::of(k, c, &me, v, start + q, live, r_min2);
+                if let Some(lanes) = lanes {
+                    for l in 0..live {
+                        lanes.lane(l).add_to(&mut s, &mut out[q + l], &mut mu_max);
+                    }
                 }
+                q += live;
             }
         }
         let t = &mut acc[i - offset];
@@ -291,6 +392,127 @@ fn band_sweep<K: KernelFn, const AXI: bool>(
         t.hoop += s.hoop;
     }
     mu_max
+}
+
+/// The particle `i` of a band sweep, as the pair terms read it.
+#[derive(Clone, Copy)]
+struct Own {
+    x: f64,
+    z: f64,
+    vx: f64,
+    vz: f64,
+    rho: f64,
+    pr: f64,
+    m: f64,
+    vol: f64,
+    /// The hoop term's v_r r / (r^2 + r_min^2) (axisymmetric runs).
+    u: f64,
+}
+
+/// The terms of the water-water pairs (i, j) for one j, or for several in the lanes of `R`:
+/// what each end of each pair gets.
+#[derive(Clone, Copy)]
+struct Pairs<R, const AXI: bool> {
+    /// Into i's sums: m_j g dx, m_j g dz, vol_j vr fw, vol_j dd, and the hoop terms.
+    s: [R; 6],
+    /// Into j's sums: m_i g dx, m_i g dz, vol_i vr fw, vol_i dd, and the hoop terms.
+    t: [R; 6],
+    /// The pair's artificial-viscosity mu, negated (0 outside the support).
+    mu: R,
+}
+
+impl<R: Real, const AXI: bool> Pairs<R, AXI> {
+    /// The terms with the particles from `j` on (as many as `R` has lanes, of which the
+    /// first `live` count); `None` where none of those is within the support. A lane outside
+    /// the support has every term zero, which leaves every sum it is added to as it was (no
+    /// sum is -0).
+    #[inline(always)]
+    fn of<K: KernelFn>(
+        k: &K,
+        c: &Consts,
+        me: &Own,
+        v: &View,
+        j: usize,
+        live: usize,
+        r_min2: f64,
+    ) -> Option<Pairs<R, AXI>> {
+        let at = |a: &[f64]| lanes_of::<R>(a, j);
+        let splat = R::splat;
+        let zero = splat(0.0);
+        let (x, z) = (at(v.x), at(v.z));
+        let dx = splat(me.x) - x;
+        let dz = splat(me.z) - z;
+        let r2 = dx * dx + dz * dz;
+        let inside = live_inside::<R>(r2, c.support2, live);
+        if !R::any(inside) {
+            return None;
+        }
+        let rr = r2.sqrt();
+        let fw = R::pick(inside, || k.grad_factor(rr), || zero);
+        let vr = (splat(me.vx) - at(v.vx)) * dx + (splat(me.vz) - at(v.vz)) * dz;
+        // Monaghan viscosity without a branch and with one division (see `sweep`).
+        let vneg = vr.min(zero);
+        let rho = at(v.rho);
+        let rho_sum = splat(me.rho) + rho;
+        let d = splat(1.0) / ((r2 + c.eta2) * rho_sum);
+        let mu = vneg * c.h * rho_sum * d;
+        let pij = splat(me.pr) + at(v.pr) + (mu * c.beta - c.alpha_c0) * 2.0 * c.h * vneg * d;
+        let g = pij * fw;
+        let (gx, gz) = (g * dx, g * dz);
+        let (m, vol) = (at(v.m), at(v.vol));
+        let vrf = vr * fw;
+        let dd = (rho - me.rho - dz * c.kh) * fw;
+        let (mut s, mut t) = (
+            [m * gx, m * gz, vol * vrf, vol * dd, zero, zero],
+            [gx * me.m, gz * me.m, vrf * me.vol, dd * me.vol, zero, zero],
+        );
+        if AXI {
+            let w = R::pick(inside, || k.w(rr), || zero);
+            let vx = at(v.vx);
+            let uj = vx * x / (x * x + r_min2);
+            s[4] = vol * w;
+            t[4] = w * me.vol;
+            s[5] = vol * w * uj;
+            t[5] = w * me.vol * me.u;
+        }
+        Some(Pairs {
+            s,
+            t,
+            mu: R::pick(inside, || -mu, || zero),
+        })
+    }
+
+    /// Lane `l` alone.
+    #[inline(always)]
+    fn lane(&self, l: usize) -> Pairs<f64, AXI> {
+        Pairs {
+            s: self.s.map(|v| v.lane(l)),
+            t: self.t.map(|v| v.lane(l)),
+            mu: self.mu.lane(l),
+        }
+    }
+}
+
+impl<const AXI: bool> Pairs<f64, AXI> {
+    /// Into i's sums `s` and j's `t`, in the order the terms were always added.
+    #[inline(always)]
+    fn add_to(&self, s: &mut PairSums, t: &mut PairSums, mu_max: &mut f64) {
+        *mu_max = mu_max.max(self.mu);
+        s.ax -= self.s[0];
+        s.az -= self.s[1];
+        t.ax += self.t[0];
+        t.az += self.t[1];
+        s.div += self.s[2];
+        t.div += self.t[2];
+        s.diff += self.s[3];
+        t.diff -= self.t[3];
+        if AXI {
+            s.sw += self.s[4];
+            t.sw += self.t[4];
+            s.hoop += self.s[5];
+            t.hoop += self.t[5];
+        }
+    }
 }
 
 /// `band_sweep` over bands of one parity in parallel: the bands are split in halves, and the
