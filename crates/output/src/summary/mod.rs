@@ -9,10 +9,12 @@
 //!
 //! The runs file is read one column at a time (a projection mask), so a summary of 10^8 runs
 //! holds one output column in memory (8 bytes per ok run) plus 2 bytes per run for the model
-//! and status, never the whole table.
+//! and status, never the whole table; up to [`PARALLEL_SUMMARY_MAX_RUNS`] runs the columns are
+//! read and reduced in parallel, a few at a time.
 
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
 use splash_core::{N_OUTPUTS, Output};
 
 use crate::OutputError;
@@ -25,6 +27,11 @@ mod tests;
 
 use stats::Stats;
 use table::SummaryRows;
+
+/// Runs up to which the summary reduces its outputs in parallel (two columns of values at
+/// 8 bytes a run in memory at once, 32 MB at this size): one at a time above it.
+const PARALLEL_SUMMARY_MAX_RUNS: usize = 2_000_000;
+
 pub use table::status_column;
 
 /// Settings of the summary.
@@ -96,12 +103,16 @@ pub fn write_summary(
 
     // stats[m][j]: model m, output j; None where the model has no value of the output.
     let mut stats: Vec<Vec<Option<Stats>>> = vec![vec![None; N_OUTPUTS]; models.len()];
-    let mut values: Vec<Vec<f64>> = vec![Vec::new(); models.len()];
     // A categorical output (the crew's risk level) has no mean or quantiles.
-    for (j, output) in Output::ALL.into_iter().enumerate() {
-        if output.is_categorical() {
-            continue;
-        }
+    let numeric: Vec<(usize, Output)> = Output::ALL
+        .into_iter()
+        .enumerate()
+        .filter(|(_, o)| !o.is_categorical())
+        .collect();
+    // One output's statistics, per model: each output is read and reduced on its own, so the
+    // outputs can go in parallel with the same numbers.
+    let of_output = |output: Output| -> Result<Vec<Option<Stats>>, OutputError> {
+        let mut values: Vec<Vec<f64>> = vec![Vec::new(); models.len()];
         runs_table.collect_ok_values(output.column(), &codes, &mut values)?;
         // The criteria with a limit: the study's g limit on peak_g, and 1 on the crew's beta
         // (its limits are in it).
@@ -110,14 +121,30 @@ pub fn write_summary(
             Output::BetaMax => Some(splash_core::BETA_LIMIT),
             _ => None,
         };
-        for (m, v) in values.iter_mut().enumerate() {
-            if !v.is_empty() {
-                stats[m][j] = Some(Stats::of(v, limit));
-            }
-            v.clear();
+        Ok(values
+            .iter_mut()
+            .map(|v| (!v.is_empty()).then(|| Stats::of(v, limit)))
+            .collect())
+    };
+    // In parallel while two outputs' values fit comfortably (8 bytes a run each); one at a
+    // time beyond, so that memory stays one column whatever the study's size.
+    let by_output: Vec<Vec<Option<Stats>>> = if codes.len() <= PARALLEL_SUMMARY_MAX_RUNS {
+        numeric
+            .par_iter()
+            .map(|&(_, o)| of_output(o))
+            .collect::<Result<_, _>>()?
+    } else {
+        numeric
+            .iter()
+            .map(|&(_, o)| of_output(o))
+            .collect::<Result<_, _>>()?
+    };
+    for (&(j, _), per_model) in numeric.iter().zip(by_output) {
+        for (m, s) in per_model.into_iter().enumerate() {
+            stats[m][j] = s;
         }
     }
-    drop((codes, values));
+    drop(codes);
 
     let mut rows = SummaryRows::default();
     for (m, model) in models.iter().enumerate() {
