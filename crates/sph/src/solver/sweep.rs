@@ -556,23 +556,62 @@ fn wall_sums<K: KernelFn>(
     s: &mut [f64; 5],
 ) {
     for r in v.cells.ranges(st) {
-        for j in r {
-            let dx = x - v.x[j];
-            let dz = z - v.z[j];
-            let r2 = dx * dx + dz * dz;
-            if r2 >= c.support2 {
+        // Four neighbours at a time in lanes, as `band_sweep` takes its pairs (the same bits).
+        let (start, n) = (r.start, r.len());
+        let mut q = 0;
+        while q < n {
+            let live = (n - q).min(4);
+            if start + q + 4 > v.x.len() {
+                if let Some(t) = wall_terms::<K, f64>(k, c, x, z, v, start + q, 1) {
+                    add_wall_terms(s, &t);
+                }
+                q += 1;
                 continue;
             }
-            let w0 = k.w(r2.sqrt());
-            let w = v.vol[j] * w0;
-            let rw = v.rho[j] * w;
-            s[0] += w;
-            s[1] += w * v.p[j];
-            s[2] += rw * dx;
-            s[3] += rw * dz;
-            s[4] += w;
+            if let Some(t) = wall_terms::<K, F64x4>(k, c, x, z, v, start + q, live) {
+                for l in 0..live {
+                    add_wall_terms(s, &t.map(|v| v.lane(l)));
+                }
+            }
+            q += live;
         }
     }
+}
+
+/// The terms of `wall_sums` from the particles of `v` from `j` on (the first `live` lanes of
+/// `R`): W, W p, W rho dx, W rho dz; `None` where none of them is within the support (a lane
+/// outside it has every term zero).
+#[inline(always)]
+fn wall_terms<K: KernelFn, R: Real>(
+    k: &K,
+    c: &Consts,
+    x: f64,
+    z: f64,
+    v: &View,
+    j: usize,
+    live: usize,
+) -> Option<[R; 4]> {
+    let dx = R::splat(x) - lanes_of::<R>(v.x, j);
+    let dz = R::splat(z) - lanes_of::<R>(v.z, j);
+    let r2 = dx * dx + dz * dz;
+    let inside = live_inside::<R>(r2, c.support2, live);
+    if !R::any(inside) {
+        return None;
+    }
+    let w0 = R::pick(inside, || k.w(r2.sqrt()), || R::splat(0.0));
+    let w = lanes_of::<R>(v.vol, j) * w0;
+    let rw = lanes_of::<R>(v.rho, j) * w;
+    Some([w, w * lanes_of::<R>(v.p, j), rw * dx, rw * dz])
+}
+
+/// One neighbour's `wall_terms` into the sums, in the order they were always added.
+#[inline(always)]
+fn add_wall_terms(s: &mut [f64; 5], t: &[f64; 4]) {
+    s[0] += t[0];
+    s[1] += t[1];
+    s[2] += t[2];
+    s[3] += t[3];
+    s[4] += t[0];
 }
 
 /// Extrapolate the pressure of every particle of a boundary set from the water around it.
