@@ -71,7 +71,9 @@ pub struct Row {
     pub inputs: InputValues,
     /// The outputs (all `None` unless `status` is ok).
     pub record: Record,
-    /// Wall time of this run, s: the only column allowed to differ between identical runs.
+    /// Wall time of this run, s: the only column allowed to differ between identical runs. A
+    /// model that computes several runs at once (`Model::run_batch`) shares the batch's time
+    /// out evenly over its runs.
     pub elapsed_s: f64,
 }
 

@@ -1,7 +1,7 @@
 //! Shell runs several at a time: the converged integrations of a batch of cases in the lanes
-//! of [`dop853_lanes`] ([`Lane`] of them), each lane with its own step control and its own `Events`, so that every
-//! record is the one `Shell::run` gives for the case alone, bit for bit (tested in
-//! `shell/batch_tests.rs` over random batch compositions).
+//! of [`dop853_lanes`] ([`Lane`] of them), each lane with its own step control and its own
+//! `Events`, so that every record is the one `Shell::run` gives for the case alone, bit for
+//! bit (tested in `shell/batch_tests.rs` over random batch compositions).
 //!
 //! A case whose window leaves the peak unpassed goes on, with the others that do, to the next
 //! window in lanes again, and its record is settled over its windows exactly as `run`
