@@ -172,6 +172,16 @@ fn scaling_measures_every_thread_count_and_draws_the_speedup() {
     let efficiency = f64s(&table, "efficiency");
     assert_eq!(speedup[0], Some(1.0));
     assert!((efficiency[1].unwrap() - speedup[1].unwrap() / 2.0).abs() < 1e-12);
+    // The machine's ceiling, measured with independent processes: 1 at one thread, and the
+    // efficiency is given as a fraction of it.
+    let (ceiling, of_ceiling) = (f64s(&table, "ceiling"), f64s(&table, "of_ceiling"));
+    assert_eq!(ceiling[0], Some(1.0));
+    assert!(
+        ceiling[1].unwrap() > 0.0 && ceiling[1].unwrap() < 2.0,
+        "{ceiling:?}"
+    );
+    assert!((of_ceiling[1].unwrap() - efficiency[1].unwrap() / ceiling[1].unwrap()).abs() < 1e-12);
+    assert!(said.contains("ceiling"), "{said}");
     assert!(
         std::fs::metadata(dir.join("scale/scaling.png"))
             .unwrap()

@@ -373,18 +373,24 @@ fn writable(dir: &Path) -> Result<()> {
 fn scaling_command(study: &Path, threads: &[usize], repeat: usize, out: &Path) -> Result<i32> {
     let s = load(study)?;
     writable(&out.join(s.name()))?;
-    let (points, table, figure) = crate::scaling::scaling(&s, threads, repeat, out)?;
-    println!("threads  wall (s)  runs/s      speed-up  efficiency");
+    let (points, table, figure) = crate::scaling::scaling(&s, study, threads, repeat, out)?;
+    println!("threads  wall (s)  runs/s      speed-up  efficiency  machine's ceiling  of it");
     for p in &points {
         println!(
-            "{:>7}  {:>8.3}  {:>10.0}  {:>8.3}  {:>9.1} %",
+            "{:>7}  {:>8.3}  {:>10.0}  {:>8.3}  {:>9.1} %  {:>15.1} %  {:>5.1} %",
             p.threads,
             p.wall_s,
             p.runs_per_s,
             p.speedup,
-            100.0 * p.efficiency
+            100.0 * p.efficiency,
+            100.0 * p.ceiling,
+            100.0 * p.of_ceiling
         );
     }
+    println!(
+        "(the machine's ceiling: one single-threaded `splash run` process alone against as many \
+         at once as threads)"
+    );
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let slower = points.iter().skip(1).any(|p| p.speedup < 1.0);
     let beyond = points.iter().any(|p| p.threads > cores);

@@ -2,8 +2,13 @@
 //! runs.parquet, summary) speeds up with worker threads. Each thread count runs the study
 //! `repeat` times into a scratch directory and keeps the fastest wall time (the least
 //! disturbed by anything else on the machine); speed-up is against the smallest thread count
-//! measured, efficiency is speed-up over the thread ratio. Writes `<out>/<name>/scaling.parquet`
-//! and `scaling.png`, and checks that every thread count gave the same data (digest).
+//! measured, efficiency is speed-up over the thread ratio. Beside each it measures the
+//! machine's own ceiling: as many independent single-threaded `splash run` processes of the
+//! study at once as there are threads (nothing shared but what the machine shares: cores'
+//! caches, memory bandwidth, turbo), their wall time against one such process alone; a
+//! threaded run cannot beat that, so its efficiency is also given as a fraction of it.
+//! Writes `<out>/<name>/scaling.parquet` and `scaling.png`, and checks that every thread count
+//! gave the same data (digest).
 
 use anyhow::{Context, Result, ensure};
 use splash_core::STUDY_HASH_KEY;
@@ -12,6 +17,8 @@ use splash_plot::{Line, lines};
 use splash_study::Study;
 use splash_sweep::{SCALING_FIGURE, SCALING_FILE};
 use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Instant;
 
 use crate::RunOptions;
 use crate::sweep::run_whole;
@@ -29,11 +36,55 @@ pub struct Point {
     pub speedup: f64,
     /// Speed-up over (threads / first thread count).
     pub efficiency: f64,
+    /// The machine's ceiling: one single-threaded run alone over `threads` of them at once
+    /// (their fastest wall times).
+    pub ceiling: f64,
+    /// `efficiency` over `ceiling`.
+    pub of_ceiling: f64,
+}
+
+/// The fastest of `repeat` wall times of `n` independent `splash run --threads 1` processes
+/// of `study_file` started together, s.
+fn processes_wall(study_file: &Path, n: usize, repeat: usize, scratch: &Path) -> Result<f64> {
+    let exe = std::env::current_exe().context("finding the splash binary")?;
+    let mut best = f64::INFINITY;
+    for _ in 0..repeat {
+        let _ = std::fs::remove_dir_all(scratch);
+        let started = Instant::now();
+        let children = (0..n)
+            .map(|k| {
+                Command::new(&exe)
+                    .arg("run")
+                    .arg(study_file)
+                    .args(["--threads", "1", "--quiet", "--out"])
+                    .arg(scratch.join(format!("process-{k}")))
+                    .stdin(Stdio::null())
+                    .stdout(Stdio::null())
+                    .stderr(Stdio::piped())
+                    .spawn()
+                    .with_context(|| format!("starting {}", exe.display()))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        for child in children {
+            let out = child.wait_with_output().context("waiting for a run")?;
+            // 1 is "some runs not ok", which is still a whole run.
+            ensure!(
+                matches!(out.status.code(), Some(0 | 1)),
+                "a single-threaded run for the ceiling failed ({}): {}",
+                out.status,
+                String::from_utf8_lossy(&out.stderr).trim()
+            );
+        }
+        best = best.min(started.elapsed().as_secs_f64());
+    }
+    let _ = std::fs::remove_dir_all(scratch);
+    Ok(best)
 }
 
 /// Measure, write the table and the figure; returns the points and the two paths.
 pub fn scaling(
     study: &Study,
+    study_file: &Path,
     threads: &[usize],
     repeat: usize,
     out: &Path,
@@ -47,6 +98,7 @@ pub fn scaling(
     let scratch = dir.join(".scaling");
     let mut points: Vec<Point> = Vec::new();
     let mut digest: Option<u64> = None;
+    let alone = processes_wall(study_file, 1, repeat, &scratch)?;
     for &t in threads {
         let mut best = f64::INFINITY;
         let mut runs = 0;
@@ -73,12 +125,20 @@ pub fn scaling(
         }
         let base = points.first().map_or((t, best), |p| (p.threads, p.wall_s));
         let speedup = base.1 / best;
+        let efficiency = speedup / (t as f64 / base.0 as f64);
+        let ceiling = if t == 1 {
+            1.0
+        } else {
+            alone / processes_wall(study_file, t, repeat, &scratch)?
+        };
         points.push(Point {
             threads: t,
             wall_s: best,
             runs_per_s: runs as f64 / best,
             speedup,
-            efficiency: speedup / (t as f64 / base.0 as f64),
+            efficiency,
+            ceiling,
+            of_ceiling: efficiency / ceiling,
         });
     }
     let _ = std::fs::remove_dir_all(&scratch);
@@ -96,6 +156,8 @@ pub fn scaling(
             ("runs_per_s", col(|p| p.runs_per_s)),
             ("speedup", col(|p| p.speedup)),
             ("efficiency", col(|p| p.efficiency)),
+            ("ceiling", col(|p| p.ceiling)),
+            ("of_ceiling", col(|p| p.of_ceiling)),
         ],
         &[
             ("splash.study_name".into(), study.name().into()),
@@ -116,7 +178,7 @@ pub fn scaling(
             (
                 "splash.scaling".into(),
                 format!(
-                    "fastest of {repeat} whole runs per thread count (runs, runs.parquet, summary); speed-up against {} thread(s)",
+                    "fastest of {repeat} whole runs per thread count (runs, runs.parquet, summary); speed-up against {} thread(s); ceiling = the wall time of one single-threaded splash run process alone over that of as many such processes at once as threads; of_ceiling = efficiency / ceiling",
                     threads[0]
                 ),
             ),
@@ -143,6 +205,17 @@ pub fn scaling(
                 label: "ideal".into(),
                 x: x.clone(),
                 y: x.iter().map(|t| t / first).collect(),
+                markers_only: false,
+                colour: None,
+                style: None,
+            },
+            Line {
+                label: "machine's ceiling (independent processes)".into(),
+                x: x.clone(),
+                y: points
+                    .iter()
+                    .map(|p| p.threads as f64 / first * p.ceiling)
+                    .collect(),
                 markers_only: false,
                 colour: None,
                 style: None,
