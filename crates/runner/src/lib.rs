@@ -11,7 +11,10 @@
 //! has the same data.
 #![deny(missing_docs)]
 
+mod batched;
 pub mod envelope;
+
+pub use batched::run_batch_guarded;
 
 use rayon::prelude::*;
 use splash_core::{Case, InputValues, Model, Record, Row, RowSink, RunError, Status, Tally};
@@ -175,7 +178,7 @@ where
     let n_models = plan.models.len() as u64;
     let batch = plan.models.iter().map(|m| m.batch()).max().unwrap_or(1);
     if batch > 1 {
-        return run_chunk_batched(plan, runs, batch as u64);
+        return batched::run_chunk_batched(plan, runs, batch as u64);
     }
     runs.into_par_iter()
         .map_init(
@@ -195,79 +198,6 @@ where
             },
         )
         .collect()
-}
-
-/// The rows of `runs` when a model batches ([`Model::batch`]): blocks of `batch` points
-/// over the pool; in each, every model's runs of the block in one `run_batch` (one by one for
-/// a model that does not batch). A batched record is the one `run` gives, so the rows are
-/// those of the per-run path; `elapsed_s` is the batch's time shared out evenly.
-fn run_chunk_batched<P>(plan: &Plan<'_, P>, runs: Range<u64>, batch: u64) -> Vec<Row>
-where
-    P: Fn(u64) -> Case + Sync,
-{
-    let n_models = plan.models.len() as u64;
-    let (first, last) = (runs.start / n_models, (runs.end - 1) / n_models);
-    let blocks: Vec<Vec<Row>> = (first..=last)
-        .step_by(batch as usize)
-        .collect::<Vec<u64>>()
-        .into_par_iter()
-        .map(|p0| {
-            let points: Vec<u64> = (p0..(p0 + batch).min(last + 1)).collect();
-            let cases: Vec<Case> = points.iter().map(|&p| (plan.point)(p)).collect();
-            let mut by_model: Vec<Vec<Option<Row>>> = Vec::with_capacity(plan.models.len());
-            for (m, model) in plan.models.iter().enumerate() {
-                let wanted: Vec<usize> = (0..points.len())
-                    .filter(|&i| runs.contains(&(points[i] * n_models + m as u64)))
-                    .collect();
-                let mut rows: Vec<Option<Row>> = (0..points.len()).map(|_| None).collect();
-                if model.batch() > 1 {
-                    let picked: Vec<Case> = wanted.iter().map(|&i| cases[i].clone()).collect();
-                    let started = Instant::now();
-                    let records = run_batch_guarded(*model, &picked);
-                    let each = started.elapsed().as_secs_f64() / picked.len().max(1) as f64;
-                    for (&i, outcome) in wanted.iter().zip(records) {
-                        let inputs = InputValues::of(&cases[i]);
-                        let row = as_row(
-                            *model, &cases[i], inputs, outcome, points[i], m as u32, n_models,
-                        );
-                        rows[i] = Some(Row {
-                            elapsed_s: each,
-                            ..row
-                        });
-                    }
-                } else {
-                    for &i in &wanted {
-                        let inputs = InputValues::of(&cases[i]);
-                        rows[i] = Some(run_one(
-                            *model, &cases[i], inputs, points[i], m as u32, n_models,
-                        ));
-                    }
-                }
-                by_model.push(rows);
-            }
-            // Run_id order: point by point, model by model.
-            let mut out = Vec::with_capacity(points.len() * plan.models.len());
-            for i in 0..points.len() {
-                for rows in by_model.iter_mut() {
-                    out.extend(rows[i].take());
-                }
-            }
-            out
-        })
-        .collect();
-    blocks.into_iter().flatten().collect()
-}
-
-/// `run_batch` of `model` on `cases`, each record guarded as [`run_guarded`] guards one: a
-/// panic inside the batch runs the cases again one by one, so that only the case that
-/// panicked fails.
-pub fn run_batch_guarded(model: &dyn Model, cases: &[Case]) -> Vec<Result<Record, RunError>> {
-    match catch_unwind(AssertUnwindSafe(|| model.run_batch(cases))) {
-        Ok(records) if records.len() == cases.len() => {
-            records.into_iter().map(|r| r.and_then(finite)).collect()
-        }
-        _ => cases.iter().map(|c| run_guarded(model, c)).collect(),
-    }
 }
 
 /// One run of `model` on `case`, guarded: a panic inside the model becomes
@@ -292,7 +222,7 @@ pub fn run_guarded(model: &dyn Model, case: &Case) -> Result<Record, RunError> {
 }
 
 /// An ok record with a non-finite output is a divergence, not a number.
-fn finite(rec: Record) -> Result<Record, RunError> {
+pub(crate) fn finite(rec: Record) -> Result<Record, RunError> {
     match rec.first_non_finite() {
         Some((output, v)) => Err(RunError::Diverged(format!("{output} came out {v}"))),
         None => Ok(rec),
@@ -327,7 +257,7 @@ pub fn run_one(
 }
 
 /// The row of a run's outcome (no elapsed time yet).
-fn as_row(
+pub(crate) fn as_row(
     model: &dyn Model,
     case: &Case,
     inputs: InputValues,

@@ -48,13 +48,16 @@
 //! terms are gathered per particle over fixed chunks of 256 particles, and the per-chunk sums
 //! (the force on the body) are reduced in chunk order. The bands and chunks depend on the grid
 //! and the particle count, never on the thread count, so a run is bit-identical on any number
-//! of threads. Every buffer is allocated once, at set-up.
+//! of threads. The pair terms (`terms`) are computed four neighbours at a time in SIMD lanes
+//! and added in the one-at-a-time order, so the lanes change no bit either. Every buffer is
+//! allocated once, at set-up.
 
 mod rates;
 mod setup;
 mod state;
 mod step;
 mod sweep;
+mod terms;
 
 pub use state::{BodyState, SurfacePoint};
 
