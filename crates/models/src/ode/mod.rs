@@ -316,21 +316,12 @@ impl<const N: usize> Progress<N> {
         }
         let fac = self.ctl.accepted_divisor(fac11);
         self.stats.accepted += 1;
-        let Stages {
-            k6,
-            k7,
-            k8,
-            k9,
-            k10,
-            k11,
-            k12,
-        } = *k;
         let step = Step {
             t0: self.t,
             h,
             y0: self.y,
             y1,
-            k: [self.k1, k6, k7, k8, k9, k10, k11, k12, k13],
+            k: [self.k1, k.k6, k.k7, k.k8, k.k9, k.k10, k.k11, k.k12, k13],
         };
         self.t = t1;
         self.y = y1;

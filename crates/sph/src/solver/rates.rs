@@ -2,7 +2,7 @@
 //! the water-water pairs and each particle's boundary terms, reduced to the load on the body.
 
 use super::sweep::{
-    Acc, Boundaries, PairSums, Partial, Probe, bands_par, boundary_terms, wall_pass,
+    Acc, Boundaries, PairSums, Partial, Particle, Probe, bands_par, boundary_terms, wall_pass,
 };
 use super::{CHUNK, Simulation};
 use crate::grid::permute;
@@ -174,12 +174,14 @@ impl Simulation {
                 for o in 0..ax.len() {
                     let i = base + o;
                     let pi = Probe {
-                        x: a.x[i],
-                        z: a.z[i],
-                        vx: a.vx[i],
-                        vz: a.vz[i],
-                        rho: a.rho[i],
-                        pr: a.pr[i],
+                        at: Particle {
+                            x: a.x[i],
+                            z: a.z[i],
+                            vx: a.vx[i],
+                            vz: a.vz[i],
+                            rho: a.rho[i],
+                            pr: a.pr[i],
+                        },
                         big_m: if c.axisym {
                             2.0 * PI * mass[i]
                         } else {
@@ -199,9 +201,9 @@ impl Simulation {
                     boundary_terms(k, &c, grid, &b, &pi, &mut acc);
                     ax[o] = acc.ax;
                     az[o] = acc.az - c.g;
-                    let mut d = pi.rho * acc.div - c.diffusion * acc.diff;
+                    let mut d = pi.at.rho * acc.div - c.diffusion * acc.diff;
                     if c.axisym && acc.sw > 0.0 {
-                        d -= pi.rho * acc.hoop / acc.sw;
+                        d -= pi.at.rho * acc.hoop / acc.sw;
                     }
                     dr[o] = d;
                     p.fx += acc.fx;

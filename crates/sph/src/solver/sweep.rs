@@ -67,15 +67,22 @@ pub(super) struct Partial {
     pub(super) mu_max: f64,
 }
 
-/// The particle `i` of a sweep.
+/// Where a particle is, how it moves, and its density and pressure: what every pair term
+/// reads of the particle `i` it is summed for.
 #[derive(Clone, Copy)]
-pub(super) struct Probe {
+pub(super) struct Particle {
     pub(super) x: f64,
     pub(super) z: f64,
     pub(super) vx: f64,
     pub(super) vz: f64,
     pub(super) rho: f64,
     pub(super) pr: f64,
+}
+
+/// The particle `i` of a sweep.
+#[derive(Clone, Copy)]
+pub(super) struct Probe {
+    pub(super) at: Particle,
     /// Mass the body's reaction is weighted with: m_i (planar) or 2 pi mu_i (ring).
     pub(super) big_m: f64,
 }
@@ -146,8 +153,8 @@ pub(super) fn boundary_terms<K: KernelFn>(
     pi: &Probe,
     acc: &mut Acc,
 ) {
-    let st = grid.stencil(pi.x, pi.z);
-    if c.axisym && pi.x < b.support {
+    let st = grid.stencil(pi.at.x, pi.at.z);
+    if c.axisym && pi.at.x < b.support {
         sweep::<K, true, false>(
             k,
             c,
@@ -162,7 +169,10 @@ pub(super) fn boundary_terms<K: KernelFn>(
     // under suction (behind a decelerating body, near the axis) is drawn into the wall and
     // through it.
     let pw = Probe {
-        pr: pi.pr.max(0.0),
+        at: Particle {
+            pr: pi.at.pr.max(0.0),
+            ..pi.at
+        },
         ..*pi
     };
     sweep::<K, false, false>(
@@ -214,12 +224,14 @@ fn band_sweep<K: KernelFn, const AXI: bool>(
             let (start, n) = (r.start, r.len());
             let out = &mut acc[start - offset..start - offset + n];
             let me = Own {
-                x: xi,
-                z: zi,
-                vx: vxi,
-                vz: vzi,
-                rho: rhoi,
-                pr: pri,
+                at: Particle {
+                    x: xi,
+                    z: zi,
+                    vx: vxi,
+                    vz: vzi,
+                    rho: rhoi,
+                    pr: pri,
+                },
                 m: mi,
                 vol: voli,
                 u: ui,

@@ -6,7 +6,7 @@
 //! zero, which leaves any sum it is added to as it was (no sum here is ever -0).
 
 use super::state::View;
-use super::sweep::{Acc, Consts, PairSums, Probe};
+use super::sweep::{Acc, Consts, PairSums, Particle, Probe};
 use crate::kernel::KernelFn;
 use splash_models::ode::Real;
 
@@ -39,6 +39,78 @@ pub(super) fn live_inside<R: Real>(r2: R, support2: f64, live: usize) -> R::Mask
     R::and(r2.lt(R::splat(support2)), lane.lt(R::splat(live as f64)))
 }
 
+/// What every pair term of particle i with the particles of `v` from `j` on starts from:
+/// their positions, velocities and densities, the separation, the distance, the kernel's
+/// gradient factor (zero outside the support), the approach rate, and the pressure term with
+/// Monaghan's viscosity.
+#[derive(Clone, Copy)]
+pub(super) struct Near<R: Real> {
+    pub(super) x: R,
+    pub(super) z: R,
+    pub(super) vx: R,
+    pub(super) rho: R,
+    pub(super) dx: R,
+    pub(super) dz: R,
+    pub(super) rr: R,
+    pub(super) fw: R,
+    pub(super) vr: R,
+    pub(super) pij: R,
+    /// The pair's viscosity mu, negated (0 outside the support).
+    pub(super) mu: R,
+    pub(super) inside: R::Mask,
+}
+
+/// [`Near`] for the particle `i`, against the first `live` lanes from `j`; `None` where none
+/// is within the support.
+#[inline(always)]
+pub(super) fn near<R: Real, K: KernelFn>(
+    k: &K,
+    c: &Consts,
+    i: &Particle,
+    v: &View,
+    j: usize,
+    live: usize,
+) -> Option<Near<R>> {
+    let splat = R::splat;
+    let zero = splat(0.0);
+    let (x, z) = (lanes_of::<R>(v.x, j), lanes_of::<R>(v.z, j));
+    let dx = splat(i.x) - x;
+    let dz = splat(i.z) - z;
+    let r2 = dx * dx + dz * dz;
+    let inside = live_inside::<R>(r2, c.support2, live);
+    if !R::any(inside) {
+        return None;
+    }
+    let rr = r2.sqrt();
+    let fw = R::pick(inside, || k.grad_factor(rr), || zero);
+    let vx = lanes_of::<R>(v.vx, j);
+    let vr = (splat(i.vx) - vx) * dx + (splat(i.vz) - lanes_of::<R>(v.vz, j)) * dz;
+    // Monaghan viscosity on approaching pairs only (vr < 0), without a branch and with one
+    // division: d = 1 / ((r^2 + eta^2)(rho_i + rho_j)), mu = h vr (rho_i + rho_j) d,
+    // Pi = 2 (beta mu - alpha c0) h vr d.
+    let vneg = vr.min(zero);
+    let rho = lanes_of::<R>(v.rho, j);
+    let rho_sum = splat(i.rho) + rho;
+    let d = splat(1.0) / ((r2 + c.eta2) * rho_sum);
+    let mu = vneg * c.h * rho_sum * d;
+    let pij =
+        splat(i.pr) + lanes_of::<R>(v.pr, j) + (mu * c.beta - c.alpha_c0) * 2.0 * c.h * vneg * d;
+    Some(Near {
+        x,
+        z,
+        vx,
+        rho,
+        dx,
+        dz,
+        rr,
+        fw,
+        vr,
+        pij,
+        mu: R::pick(inside, || -mu, || zero),
+        inside,
+    })
+}
+
 impl<R: Real> Gathered<R> {
     /// The terms of `pi` with the particles of `v` from `j` on (the first `live` lanes);
     /// `None` where none of those is within the support. A lane outside it has every term
@@ -54,34 +126,14 @@ impl<R: Real> Gathered<R> {
         live: usize,
         centre: [f64; 2],
     ) -> Option<Gathered<R>> {
-        let splat = R::splat;
-        let zero = splat(0.0);
-        let (x, z) = (lanes_of::<R>(v.x, j), lanes_of::<R>(v.z, j));
-        let dx = splat(pi.x) - x;
-        let dz = splat(pi.z) - z;
-        let r2 = dx * dx + dz * dz;
-        let inside = live_inside::<R>(r2, c.support2, live);
-        if !R::any(inside) {
-            return None;
-        }
-        let rr = r2.sqrt();
-        let fw = R::pick(inside, || k.grad_factor(rr), || zero);
-        let vx = lanes_of::<R>(v.vx, j);
-        let vr = (splat(pi.vx) - vx) * dx + (splat(pi.vz) - lanes_of::<R>(v.vz, j)) * dz;
-        let vneg = vr.min(zero);
-        let rho = lanes_of::<R>(v.rho, j);
-        let rho_sum = splat(pi.rho) + rho;
-        let d = splat(1.0) / ((r2 + c.eta2) * rho_sum);
-        let mu = vneg * c.h * rho_sum * d;
-        let pij = splat(pi.pr)
-            + lanes_of::<R>(v.pr, j)
-            + (mu * c.beta - c.alpha_c0) * 2.0 * c.h * vneg * d;
-        let sm = lanes_of::<R>(v.m, j) * pij * fw;
+        let zero = R::splat(0.0);
+        let n = near::<R, K>(k, c, &pi.at, v, j, live)?;
+        let sm = lanes_of::<R>(v.m, j) * n.pij * n.fw;
         let vol = lanes_of::<R>(v.vol, j);
         let mut terms = [
-            sm * dx,
-            sm * dz,
-            vol * vr * fw,
+            sm * n.dx,
+            sm * n.dz,
+            vol * n.vr * n.fw,
             zero,
             zero,
             zero,
@@ -90,26 +142,23 @@ impl<R: Real> Gathered<R> {
             zero,
         ];
         if DIFFUSE {
-            terms[3] = vol * (rho - pi.rho - dz * c.kh) * fw;
+            terms[3] = vol * (n.rho - pi.at.rho - n.dz * c.kh) * n.fw;
         }
         if c.axisym {
-            let w = vol * R::pick(inside, || k.w(rr), || zero);
+            let w = vol * R::pick(n.inside, || k.w(n.rr), || zero);
             terms[4] = w;
             if DIFFUSE {
-                terms[5] = w * vx * x / (x * x + c.r_min * c.r_min);
+                terms[5] = w * n.vx * n.x / (n.x * n.x + c.r_min * c.r_min);
             }
         }
         if REACT {
-            let fx = sm * pi.big_m * dx;
-            let fz = sm * pi.big_m * dz;
+            let fx = sm * pi.big_m * n.dx;
+            let fz = sm * pi.big_m * n.dz;
             terms[6] = fx;
             terms[7] = fz;
-            terms[8] = (x - centre[0]) * fz - (z - centre[1]) * fx;
+            terms[8] = (n.x - centre[0]) * fz - (n.z - centre[1]) * fx;
         }
-        Some(Gathered {
-            terms,
-            mu: R::pick(inside, || -mu, || zero),
-        })
+        Some(Gathered { terms, mu: n.mu })
     }
 
     /// Lane `l` alone.
@@ -151,12 +200,7 @@ impl Gathered<f64> {
 /// The particle `i` of a band sweep, as the pair terms read it.
 #[derive(Clone, Copy)]
 pub(super) struct Own {
-    pub(super) x: f64,
-    pub(super) z: f64,
-    pub(super) vx: f64,
-    pub(super) vz: f64,
-    pub(super) rho: f64,
-    pub(super) pr: f64,
+    pub(super) at: Particle,
     pub(super) m: f64,
     pub(super) vol: f64,
     /// The hoop term's v_r r / (r^2 + r_min^2) (axisymmetric runs).
@@ -191,49 +235,26 @@ impl<R: Real, const AXI: bool> Pairs<R, AXI> {
         r_min2: f64,
     ) -> Option<Pairs<R, AXI>> {
         let at = |a: &[f64]| lanes_of::<R>(a, j);
-        let splat = R::splat;
-        let zero = splat(0.0);
-        let (x, z) = (at(v.x), at(v.z));
-        let dx = splat(me.x) - x;
-        let dz = splat(me.z) - z;
-        let r2 = dx * dx + dz * dz;
-        let inside = live_inside::<R>(r2, c.support2, live);
-        if !R::any(inside) {
-            return None;
-        }
-        let rr = r2.sqrt();
-        let fw = R::pick(inside, || k.grad_factor(rr), || zero);
-        let vr = (splat(me.vx) - at(v.vx)) * dx + (splat(me.vz) - at(v.vz)) * dz;
-        // Monaghan viscosity without a branch and with one division (see `sweep`).
-        let vneg = vr.min(zero);
-        let rho = at(v.rho);
-        let rho_sum = splat(me.rho) + rho;
-        let d = splat(1.0) / ((r2 + c.eta2) * rho_sum);
-        let mu = vneg * c.h * rho_sum * d;
-        let pij = splat(me.pr) + at(v.pr) + (mu * c.beta - c.alpha_c0) * 2.0 * c.h * vneg * d;
-        let g = pij * fw;
-        let (gx, gz) = (g * dx, g * dz);
+        let zero = R::splat(0.0);
+        let n = near::<R, K>(k, c, &me.at, v, j, live)?;
+        let g = n.pij * n.fw;
+        let (gx, gz) = (g * n.dx, g * n.dz);
         let (m, vol) = (at(v.m), at(v.vol));
-        let vrf = vr * fw;
-        let dd = (rho - me.rho - dz * c.kh) * fw;
+        let vrf = n.vr * n.fw;
+        let dd = (n.rho - me.at.rho - n.dz * c.kh) * n.fw;
         let (mut s, mut t) = (
             [m * gx, m * gz, vol * vrf, vol * dd, zero, zero],
             [gx * me.m, gz * me.m, vrf * me.vol, dd * me.vol, zero, zero],
         );
         if AXI {
-            let w = R::pick(inside, || k.w(rr), || zero);
-            let vx = at(v.vx);
-            let uj = vx * x / (x * x + r_min2);
+            let w = R::pick(n.inside, || k.w(n.rr), || zero);
+            let uj = n.vx * n.x / (n.x * n.x + r_min2);
             s[4] = vol * w;
             t[4] = w * me.vol;
             s[5] = vol * w * uj;
             t[5] = w * me.vol * me.u;
         }
-        Some(Pairs {
-            s,
-            t,
-            mu: R::pick(inside, || -mu, || zero),
-        })
+        Some(Pairs { s, t, mu: n.mu })
     }
 
     /// Lane `l` alone.
