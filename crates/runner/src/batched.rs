@@ -27,32 +27,41 @@ where
         .map(|p0| {
             let points: Vec<u64> = (p0..(p0 + batch).min(last + 1)).collect();
             let cases: Vec<Case> = points.iter().map(|&p| (plan.point)(p)).collect();
+            // A point's input columns, once for all its models.
+            let inputs: Vec<InputValues> = cases.iter().map(InputValues::of).collect();
             let mut by_model: Vec<Vec<Option<Row>>> = Vec::with_capacity(plan.models.len());
             for (m, model) in plan.models.iter().enumerate() {
                 let wanted: Vec<usize> = (0..points.len())
                     .filter(|&i| runs.contains(&(points[i] * n_models + m as u64)))
                     .collect();
                 let mut rows: Vec<Option<Row>> = (0..points.len()).map(|_| None).collect();
+                let row = |i: usize, outcome| {
+                    as_row(
+                        *model, &cases[i], inputs[i], outcome, points[i], m as u32, n_models,
+                    )
+                };
                 if model.batch() > 1 {
-                    let picked: Vec<Case> = wanted.iter().map(|&i| cases[i].clone()).collect();
+                    // The whole block unless a range starts or ends inside it.
+                    let picked: Vec<Case>;
+                    let batch_cases = if wanted.len() == cases.len() {
+                        &cases[..]
+                    } else {
+                        picked = wanted.iter().map(|&i| cases[i].clone()).collect();
+                        &picked[..]
+                    };
                     let started = Instant::now();
-                    let records = run_batch_guarded(*model, &picked);
-                    let each = started.elapsed().as_secs_f64() / picked.len().max(1) as f64;
+                    let records = run_batch_guarded(*model, batch_cases);
+                    let each = started.elapsed().as_secs_f64() / batch_cases.len().max(1) as f64;
                     for (&i, outcome) in wanted.iter().zip(records) {
-                        let inputs = InputValues::of(&cases[i]);
-                        let row = as_row(
-                            *model, &cases[i], inputs, outcome, points[i], m as u32, n_models,
-                        );
                         rows[i] = Some(Row {
                             elapsed_s: each,
-                            ..row
+                            ..row(i, outcome)
                         });
                     }
                 } else {
                     for &i in &wanted {
-                        let inputs = InputValues::of(&cases[i]);
                         rows[i] = Some(run_one(
-                            *model, &cases[i], inputs, points[i], m as u32, n_models,
+                            *model, &cases[i], inputs[i], points[i], m as u32, n_models,
                         ));
                     }
                 }
@@ -74,7 +83,10 @@ where
 /// `run_batch` of `model` on `cases`, each record guarded as [`run_guarded`] guards one: a
 /// panic inside the batch runs the cases again one by one, so that only the case that
 /// panicked fails.
-pub fn run_batch_guarded(model: &dyn Model, cases: &[Case]) -> Vec<Result<Record, RunError>> {
+pub(crate) fn run_batch_guarded(
+    model: &dyn Model,
+    cases: &[Case],
+) -> Vec<Result<Record, RunError>> {
     match catch_unwind(AssertUnwindSafe(|| model.run_batch(cases))) {
         Ok(records) if records.len() == cases.len() => {
             records.into_iter().map(|r| r.and_then(finite)).collect()

@@ -14,8 +14,6 @@
 mod batched;
 pub mod envelope;
 
-pub use batched::run_batch_guarded;
-
 use rayon::prelude::*;
 use splash_core::{Case, InputValues, Model, Record, Row, RowSink, RunError, Status, Tally};
 use std::ops::Range;
