@@ -27,13 +27,10 @@ pub fn time_runs(
     model: &dyn Model,
     cases: &[Case],
 ) {
-    g.throughput(Throughput::Elements(cases.len() as u64));
-    g.bench_with_input(BenchmarkId::from_parameter(name), cases, |b, cases| {
-        b.iter(|| {
-            for case in cases {
-                black_box(model.run(black_box(case)).ok());
-            }
-        })
+    time_pass(g, name.to_owned(), cases, |cases| {
+        for case in cases {
+            black_box(model.run(black_box(case)).ok());
+        }
     });
 }
 
@@ -46,13 +43,23 @@ pub fn time_batches(
     model: &dyn Model,
     cases: &[Case],
 ) {
+    time_pass(g, format!("{name}-batched"), cases, |cases| {
+        for batch in cases.chunks(model.batch().max(1)) {
+            black_box(model.run_batch(black_box(batch)));
+        }
+    });
+}
+
+/// One pass of `pass` over `cases` as the bench `id`, in cases per second.
+#[allow(dead_code)]
+fn time_pass(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    id: String,
+    cases: &[Case],
+    pass: impl Fn(&[Case]),
+) {
     g.throughput(Throughput::Elements(cases.len() as u64));
-    let id = format!("{name}-batched");
     g.bench_with_input(BenchmarkId::from_parameter(id), cases, |b, cases| {
-        b.iter(|| {
-            for batch in cases.chunks(model.batch().max(1)) {
-                black_box(model.run_batch(black_box(batch)));
-            }
-        })
+        b.iter(|| pass(cases))
     });
 }

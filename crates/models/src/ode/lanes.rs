@@ -21,11 +21,7 @@ const MAX_LANES: usize = 8;
 /// The problems a batched integration works through, numbered from 0.
 pub trait Lanes<V, const N: usize> {
     /// How many problems.
-    fn len(&self) -> usize;
-    /// Whether there are none.
-    fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
+    fn count(&self) -> usize;
     /// Put problem `job` into lane `lane` (its parameters are what [`Lanes::rhs`] reads in
     /// that lane from now on), and give its start: t0, y0, t_end, the first trial step and the
     /// tolerance.
@@ -61,7 +57,7 @@ pub fn dop853_lanes<V: Real, const N: usize>(problems: &mut impl Lanes<V, N>) {
         for lane in 0..lanes_in {
             loop {
                 if lanes[lane].is_none() {
-                    if next == problems.len() {
+                    if next == problems.count() {
                         break;
                     }
                     let (t0, y0, t_end, h0, tol) = problems.load(lane, next);
@@ -186,7 +182,7 @@ mod tests {
     }
 
     impl<V: Real> Lanes<V, 2> for Oscillators<V> {
-        fn len(&self) -> usize {
+        fn count(&self) -> usize {
             self.params.len()
         }
         fn load(&mut self, lane: usize, job: usize) -> (f64, [f64; 2], f64, f64, Tolerance<2>) {

@@ -135,6 +135,26 @@ impl Real for f64 {
     }
 }
 
+/// `$name op $name` and `$name op f64` (the scalar in every lane), lane by lane.
+macro_rules! lane_ops {
+    ($name:ident: $($trait:ident $method:ident $op:tt),*) => {$(
+        impl $trait for $name {
+            type Output = $name;
+            #[inline(always)]
+            fn $method(self, o: $name) -> $name {
+                $name(self.0 $op o.0)
+            }
+        }
+        impl $trait<f64> for $name {
+            type Output = $name;
+            #[inline(always)]
+            fn $method(self, o: f64) -> $name {
+                self $op $name::splat(o)
+            }
+        }
+    )*};
+}
+
 macro_rules! lanes_type {
     ($name:ident, $wide:ident, $n:literal, $doc:literal) => {
         #[doc = $doc]
@@ -150,62 +170,7 @@ macro_rules! lanes_type {
             }
         }
 
-        impl Add for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn add(self, o: $name) -> $name {
-                $name(self.0 + o.0)
-            }
-        }
-        impl Sub for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn sub(self, o: $name) -> $name {
-                $name(self.0 - o.0)
-            }
-        }
-        impl Mul for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn mul(self, o: $name) -> $name {
-                $name(self.0 * o.0)
-            }
-        }
-        impl Div for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn div(self, o: $name) -> $name {
-                $name(self.0 / o.0)
-            }
-        }
-        impl Add<f64> for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn add(self, o: f64) -> $name {
-                self + $name::splat(o)
-            }
-        }
-        impl Sub<f64> for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn sub(self, o: f64) -> $name {
-                self - $name::splat(o)
-            }
-        }
-        impl Mul<f64> for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn mul(self, o: f64) -> $name {
-                self * $name::splat(o)
-            }
-        }
-        impl Div<f64> for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn div(self, o: f64) -> $name {
-                self / $name::splat(o)
-            }
-        }
+        lane_ops!($name: Add add +, Sub sub -, Mul mul *, Div div /);
 
         impl Neg for $name {
             type Output = $name;

@@ -6,8 +6,9 @@
 //! A case whose window leaves the peak unpassed goes on, with the others that do, to the next
 //! window in lanes again, and its record is settled over its windows exactly as `run`
 //! settles it. What does not batch runs as `run` runs it: a case that fails validation, the
-//! thesis replica, `[crew]` (whose drive follows the integration past the window), and a
-//! spring law unlike the batch's first.
+//! thesis replica and `[crew]` (whose drive follows the integration past the window). One
+//! model has one formulation and one spring law, and its converged footprint is always the
+//! segment, so its lanes are always alike (`Hot::put` asserts it).
 
 use std::ops::ControlFlow;
 
@@ -39,7 +40,7 @@ struct ShellLanes<'a> {
 }
 
 impl<'a> Lanes<Lane, 4> for ShellLanes<'a> {
-    fn len(&self) -> usize {
+    fn count(&self) -> usize {
         self.jobs.len()
     }
 
@@ -126,12 +127,7 @@ impl Shell {
                 Err(e) => results[i] = Some(Err(e)),
                 Ok(p) if p.replica => results[i] = Some(p.record()),
                 Ok(p) => {
-                    let hot = Hot::new(&p);
-                    if hots.first().is_some_and(|h| !h.alike(&hot)) {
-                        results[i] = Some(crate::Model::run(self, case));
-                        continue;
-                    }
-                    hots.push(hot);
+                    hots.push(Hot::new(&p));
                     problems.push(p);
                     index.push(i);
                 }

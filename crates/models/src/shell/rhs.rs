@@ -46,16 +46,6 @@ pub(super) struct Core<R = f64> {
     pub(super) force: R,
 }
 
-impl Hot {
-    /// Whether `other` can share lanes with this: the same formulation, footprint form and
-    /// spring law.
-    pub(super) fn alike(&self, other: &Hot) -> bool {
-        self.formulation == other.formulation
-            && std::mem::discriminant(&self.wet) == std::mem::discriminant(&other.wet)
-            && self.law.kind() == other.law.kind()
-    }
-}
-
 impl<V: Real> Hot<V> {
     /// Copies of `hot` in every lane, to be replaced lane by lane with [`Hot::put`].
     pub(super) fn splat(hot: &Hot) -> Hot<V> {
@@ -91,7 +81,7 @@ impl<V: Real> Hot<V> {
     }
 
     /// Lane `lane` becomes `hot`, which must be alike in formulation, footprint form and
-    /// spring law (what `Shell::run_batch` groups by).
+    /// spring law (as every run of one model is).
     pub(super) fn put(&mut self, lane: usize, hot: &Hot) {
         assert_eq!(
             self.formulation, hot.formulation,

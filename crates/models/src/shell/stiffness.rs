@@ -111,11 +111,6 @@ impl StiffnessLaw {
         }
     }
 
-    /// Which law.
-    pub fn kind(&self) -> ShellStiffness {
-        self.kind
-    }
-
     /// The point-load stiffness K_{c=0} of eq. 2.35, N/m.
     pub fn concentrated(&self) -> f64 {
         self.concentrated
