@@ -51,9 +51,9 @@ pub fn dop853_lanes<V: Real, const N: usize>(problems: &mut impl Lanes<V, N>) {
     let mut rtol = zero;
     let mut atol = [zero; N];
     loop {
-        // Every lane gets a planned step, or a problem that has one, or nothing is left.
+        // Every lane gets a planned step, or a problem that has one, or nothing is left: a
+        // lane holds a problem exactly when it has a step planned.
         let mut plan = [(0.0, 0.0); W];
-        let mut active = [false; W];
         for lane in 0..lanes_in {
             loop {
                 if lanes[lane].is_none() {
@@ -79,7 +79,6 @@ pub fn dop853_lanes<V: Real, const N: usize>(problems: &mut impl Lanes<V, N>) {
                 match p.plan() {
                     Ok(Some(hp)) => {
                         plan[lane] = hp;
-                        active[lane] = true;
                         break;
                     }
                     Ok(None) => {
@@ -94,7 +93,7 @@ pub fn dop853_lanes<V: Real, const N: usize>(problems: &mut impl Lanes<V, N>) {
                 }
             }
         }
-        if !active.iter().any(|&a| a) {
+        if lanes.iter().all(Option::is_none) {
             return;
         }
         // Pack the lanes' steps (an empty lane is zeros: its values are not read).
@@ -121,10 +120,9 @@ pub fn dop853_lanes<V: Real, const N: usize>(problems: &mut impl Lanes<V, N>) {
         let k13 = f.eval(t1, &y1);
         let fac11 = eighth_root(err);
         for lane in 0..lanes_in {
-            if !active[lane] {
+            let Some(p) = lanes[lane].as_mut() else {
                 continue;
-            }
-            let p = lanes[lane].as_mut().expect("active");
+            };
             let y1: [f64; N] = std::array::from_fn(|i| y1[i].lane(lane));
             let k = k.lane(lane);
             let Some(fac11) = p.judge(&k.k12, &y1, err.lane(lane), fac11.lane(lane)) else {
