@@ -28,8 +28,8 @@ mod tests;
 use stats::Stats;
 use table::SummaryRows;
 
-/// Runs up to which the summary reduces its outputs in parallel (two columns of values at
-/// 8 bytes a run in memory at once, 32 MB at this size): one at a time above it.
+/// Runs up to which the summary reduces its outputs in parallel (a column of values at 8 bytes
+/// a run per pool thread in memory at once, 16 MB each at this size): one at a time above it.
 const PARALLEL_SUMMARY_MAX_RUNS: usize = 2_000_000;
 
 pub use table::status_column;
@@ -126,7 +126,7 @@ pub fn write_summary(
             .map(|v| (!v.is_empty()).then(|| Stats::of(v, limit)))
             .collect())
     };
-    // In parallel while two outputs' values fit comfortably (8 bytes a run each); one at a
+    // In parallel while a column per thread fits comfortably (8 bytes a run each); one at a
     // time beyond, so that memory stays one column whatever the study's size.
     let by_output: Vec<Vec<Option<Stats>>> = if codes.len() <= PARALLEL_SUMMARY_MAX_RUNS {
         numeric
