@@ -105,15 +105,12 @@ fn sweep<K: KernelFn, const DIFFUSE: bool, const REACT: bool>(
     for r in ranges {
         let (start, n) = (r.start, r.len());
         // Four neighbours at a time in lanes, as `band_sweep` takes its pairs (the same bits).
-        let mut q = 0;
-        while q < n {
-            let live = (n - q).min(4);
-            if start + q + 4 > v.x.len() {
+        for (q, live, wide) in groups(start, n, v.x.len()) {
+            if !wide {
                 let g = Gathered::<f64>::of::<K, DIFFUSE, REACT>(k, c, pi, v, start + q, 1, centre);
                 if let Some(g) = g {
                     g.add_to::<DIFFUSE, REACT>(c, acc);
                 }
-                q += 1;
                 continue;
             }
             let g =
@@ -123,9 +120,25 @@ fn sweep<K: KernelFn, const DIFFUSE: bool, const REACT: bool>(
                     g.lane(l).add_to::<DIFFUSE, REACT>(c, acc);
                 }
             }
-            q += live;
         }
     }
+}
+
+/// The particles `start..start + n` of arrays `len` long in groups: `(q, live, wide)`, q the
+/// group's offset from `start`; four at a time in lanes (`wide`, a last group of `live` fewer
+/// with its other lanes shut), one at a time only where four would read past the arrays' end.
+#[inline(always)]
+fn groups(start: usize, n: usize, len: usize) -> impl Iterator<Item = (usize, usize, bool)> {
+    let mut q = 0;
+    std::iter::from_fn(move || {
+        (q < n).then(|| {
+            let wide = start + q + 4 <= len;
+            let live = if wide { (n - q).min(4) } else { 1 };
+            let group = (q, live, wide);
+            q += live;
+            group
+        })
+    })
 }
 
 /// The neighbour sets a water particle gathers its boundary terms from, once the water-water
@@ -220,33 +233,30 @@ fn band_sweep<K: KernelFn, const AXI: bool>(
             s.sw = w0;
             s.hoop = w0 * ui;
         }
+        let me = Own {
+            at: Particle {
+                x: xi,
+                z: zi,
+                vx: vxi,
+                vz: vzi,
+                rho: rhoi,
+                pr: pri,
+            },
+            m: mi,
+            vol: voli,
+            u: ui,
+        };
         for r in cells.forward(grid, i, xi, zi) {
             let (start, n) = (r.start, r.len());
             let out = &mut acc[start - offset..start - offset + n];
-            let me = Own {
-                at: Particle {
-                    x: xi,
-                    z: zi,
-                    vx: vxi,
-                    vz: vzi,
-                    rho: rhoi,
-                    pr: pri,
-                },
-                m: mi,
-                vol: voli,
-                u: ui,
-            };
             // Four pairs at a time in lanes (a last group of fewer with its other lanes shut,
             // one by one only at the end of the arrays): the same operations per pair and the
             // same order of accumulation as one by one, so the same bits.
-            let mut q = 0;
-            while q < n {
-                let live = (n - q).min(4);
-                if start + q + 4 > v.x.len() {
+            for (q, live, wide) in groups(start, n, v.x.len()) {
+                if !wide {
                     if let Some(pair) = Pairs::<f64, AXI>::of(k, c, &me, v, start + q, 1, r_min2) {
                         pair.add_to(&mut s, &mut out[q], &mut mu_max);
                     }
-                    q += 1;
                     continue;
                 }
                 let lanes = Pairs::<F64x4, AXI>::of(k, c, &me, v, start + q, live, r_min2);
@@ -255,7 +265,6 @@ fn band_sweep<K: KernelFn, const AXI: bool>(
                         lanes.lane(l).add_to(&mut s, &mut out[q + l], &mut mu_max);
                     }
                 }
-                q += live;
             }
         }
         let t = &mut acc[i - offset];
@@ -312,14 +321,11 @@ fn wall_sums<K: KernelFn>(
     for r in v.cells.ranges(st) {
         // Four neighbours at a time in lanes, as `band_sweep` takes its pairs (the same bits).
         let (start, n) = (r.start, r.len());
-        let mut q = 0;
-        while q < n {
-            let live = (n - q).min(4);
-            if start + q + 4 > v.x.len() {
+        for (q, live, wide) in groups(start, n, v.x.len()) {
+            if !wide {
                 if let Some(t) = wall_terms::<K, f64>(k, c, x, z, v, start + q, 1) {
                     add_wall_terms(s, &t);
                 }
-                q += 1;
                 continue;
             }
             if let Some(t) = wall_terms::<K, F64x4>(k, c, x, z, v, start + q, live) {
@@ -327,7 +333,6 @@ fn wall_sums<K: KernelFn>(
                     add_wall_terms(s, &t.map(|v| v.lane(l)));
                 }
             }
-            q += live;
         }
     }
 }
