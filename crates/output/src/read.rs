@@ -12,7 +12,10 @@ use arrow_array::types::{Float64Type, Int32Type, UInt64Type};
 use arrow_array::{Array, ArrowPrimitiveType, Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, SchemaRef};
 use parquet::arrow::ProjectionMask;
-use parquet::arrow::arrow_reader::{ParquetRecordBatchReader, ParquetRecordBatchReaderBuilder};
+use parquet::arrow::arrow_reader::{
+    ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReader,
+    ParquetRecordBatchReaderBuilder,
+};
 
 use splash_core::Status;
 
@@ -33,18 +36,51 @@ pub(crate) const NOT_OK: u16 = u16::MAX;
 pub(crate) struct Columns<'a> {
     path: &'a Path,
     schema: SchemaRef,
+    /// The footer, parsed once for every reader of the file.
+    footer: ArrowReaderMetadata,
 }
 
 impl<'a> Columns<'a> {
     /// Opens `path` and reads its schema (the footer only).
     pub(crate) fn open(path: &'a Path) -> Result<Self, OutputError> {
-        let schema = Self::builder(path)?.schema().clone();
-        Ok(Columns { path, schema })
+        let file = Self::file(path)?;
+        let footer = ArrowReaderMetadata::load(&file, ArrowReaderOptions::default())
+            .map_err(|e| OutputError::parquet(path, e))?;
+        let schema = footer.schema().clone();
+        Ok(Columns {
+            path,
+            schema,
+            footer,
+        })
     }
 
-    fn builder(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<File>, OutputError> {
-        let file = File::open(path).map_err(|e| OutputError::io(path, "cannot open", e))?;
-        ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| OutputError::parquet(path, e))
+    fn file(path: &Path) -> Result<File, OutputError> {
+        File::open(path).map_err(|e| OutputError::io(path, "cannot open", e))
+    }
+
+    fn builder(&self) -> Result<ParquetRecordBatchReaderBuilder<File>, OutputError> {
+        Ok(ParquetRecordBatchReaderBuilder::new_with_metadata(
+            Self::file(self.path)?,
+            self.footer.clone(),
+        ))
+    }
+
+    /// Whether the footer's statistics say the column `name` is null in every row (an output
+    /// no model of the study fills): its pages need not be decoded. False where a row group
+    /// has no null count, or the name is not a leaf column.
+    fn all_null(&self, name: &str) -> bool {
+        let meta = self.footer.metadata();
+        let leaves = meta.file_metadata().schema_descr().columns();
+        let Some(i) = leaves.iter().position(|c| c.path().string() == name) else {
+            return false;
+        };
+        meta.row_groups().iter().all(|g| {
+            let chunk = g.column(i);
+            chunk
+                .statistics()
+                .and_then(|s| s.null_count_opt())
+                .is_some_and(|nulls| nulls as i64 == g.num_rows())
+        })
     }
 
     /// The index of column `name`; an unknown name is an error listing the file's columns.
@@ -84,7 +120,7 @@ impl<'a> Columns<'a> {
             }
             roots.push(i);
         }
-        let builder = Self::builder(self.path)?;
+        let builder = self.builder()?;
         let mask = ProjectionMask::roots(builder.parquet_schema(), roots);
         builder
             .with_projection(mask)
@@ -264,6 +300,19 @@ impl<'a> Columns<'a> {
         codes: &[u16],
         values: &mut [Vec<f64>],
     ) -> Result<(), OutputError> {
+        if self.all_null(output) {
+            // Nothing to collect. The type and the row count are checked as a read would.
+            self.reader(&[output], Some(&DataType::Float64))?;
+            let rows = self.footer.metadata().file_metadata().num_rows();
+            if usize::try_from(rows).ok() != Some(codes.len()) {
+                return Err(OutputError::schema(
+                    self.path,
+                    output,
+                    "has a row count other than the model column's",
+                ));
+            }
+            return Ok(());
+        }
         let reader = self.reader(&[output], Some(&DataType::Float64))?;
         let mut row = 0usize;
         for batch in self.batches(reader) {
