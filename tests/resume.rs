@@ -27,6 +27,9 @@ static STUDY: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| {
 });
 const RUNS: u64 = 700_000;
 const PARTS: usize = 6;
+/// A rigid model's runs make one part of up to 8 Mi runs, which becomes the table; the kills
+/// below need several, so these runs are cut into parts of one row group each.
+const PART_RUNS: [&str; 2] = ["--part-runs", "131072"];
 
 /// The study file, written once for all tests (they run in parallel), and the digest of an
 /// uninterrupted run of it.
@@ -40,6 +43,14 @@ fn study_and_digest() -> &'static (PathBuf, u64) {
         let runs = dir.join("resume/runs.parquet");
         assert_run_ids(&runs, RUNS);
         assert_eq!(row_groups(&runs).len(), PARTS);
+        // The same run in six parts, joined, is the one part made the table.
+        let parted = scratch("resume-reference-parts");
+        let out = run_quiet(&study, &parted, &PART_RUNS);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+        let joined = parted.join("resume/runs.parquet");
+        assert_eq!(digest(&joined), digest(&runs));
+        assert_eq!(row_groups(&joined), row_groups(&runs));
+        assert!(!dir.join("resume/.parts").exists() && !parted.join("resume/.parts").exists());
         (study, digest(&runs))
     })
 }
@@ -53,6 +64,7 @@ fn start(study: &Path, out: &Path, resume: bool) -> Child {
         out.to_str().unwrap(),
     ])
     .arg("--quiet")
+    .args(PART_RUNS)
     .stdout(Stdio::piped())
     .stderr(Stdio::piped());
     if resume {
@@ -241,7 +253,7 @@ fn without_resume_an_interrupted_run_is_an_error_and_left_alone() {
     let (_, killed) = kill_at(start(study, &dir, false), &study_dir, KillAt::Parts(1));
     assert!(killed);
     let before = parts_in(&study_dir.join(".parts"));
-    let out = run_quiet(study, &dir, &[]);
+    let out = run_quiet(study, &dir, &PART_RUNS);
     let t = text(&out);
     assert_eq!(out.status.code(), Some(2), "{t}");
     assert!(t.contains("--resume") && t.contains(".parts"), "{t}");
@@ -250,12 +262,12 @@ fn without_resume_an_interrupted_run_is_an_error_and_left_alone() {
         before,
         "parts untouched"
     );
-    let out = run_quiet(study, &dir, &["--resume"]);
+    let out = run_quiet(study, &dir, &[&PART_RUNS[..], &["--resume"]].concat());
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
     assert_eq!(digest(&study_dir.join("runs.parquet")), *expected);
 
     // A resume of a run that completed has nothing to compute.
-    let out = run_quiet(study, &dir, &["--resume"]);
+    let out = run_quiet(study, &dir, &[&PART_RUNS[..], &["--resume"]].concat());
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
     assert!(text(&out).contains("already complete"), "{}", text(&out));
     assert_eq!(digest(&study_dir.join("runs.parquet")), *expected);
@@ -277,6 +289,7 @@ fn an_interrupted_shard_resumes_and_merges_into_the_uninterrupted_data() {
         dir.to_str().unwrap(),
     ])
     .args(["--quiet", "--shard", "1/2"])
+    .args(PART_RUNS)
     .stdout(Stdio::piped())
     .stderr(Stdio::piped());
     let mut child = cmd.spawn().unwrap();
@@ -289,7 +302,7 @@ fn an_interrupted_shard_resumes_and_merges_into_the_uninterrupted_data() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let out = run_quiet(study, &dir, &["--shard", "1/2", "--resume"]);
+    let out = run_quiet(study, &dir, &[&PART_RUNS[..], &["--shard", "1/2", "--resume"]].concat());
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
     assert!(kept(&out) >= 1, "{}", text(&out));
     // Only the killed write's temporary file is discarded, never the committed part.
@@ -298,7 +311,7 @@ fn an_interrupted_shard_resumes_and_merges_into_the_uninterrupted_data() {
         "{}",
         text(&out)
     );
-    let out = run_quiet(study, &dir, &["--shard", "2/2"]);
+    let out = run_quiet(study, &dir, &[&PART_RUNS[..], &["--shard", "2/2"]].concat());
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
     let out = splash(&["merge", study_dir.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));

@@ -201,6 +201,12 @@ pub(crate) struct RunArgs {
     /// half-written or damaged one, and compute only what is missing.
     #[arg(long)]
     pub(crate) resume: bool,
+    /// Runs per part of the run's crash-safe parts directory, what a kill can lose (default:
+    /// about ten seconds of work by the models' cost hints; a cheap model's run of up to
+    /// 8 Mi runs is one part). A resume must be given the same number: parts of another size
+    /// are discarded and computed again.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) part_runs: Option<u64>,
     /// No progress bar; only the final report.
     #[arg(long)]
     pub(crate) quiet: bool,

@@ -170,6 +170,7 @@ fn run_command(args: RunArgs) -> Result<i32> {
     let opts = RunOptions {
         threads: threads_checked(args.threads)?,
         resume: args.resume,
+        part_runs: args.part_runs,
     };
     anyhow::ensure!(
         args.progress_every.is_finite() && args.progress_every > 0.0,
@@ -519,6 +520,7 @@ pub fn run_study(
     let opts = RunOptions {
         threads,
         resume: false,
+        part_runs: None,
     };
     let progress = sweep::Progress {
         show: progress,

@@ -107,6 +107,7 @@ pub fn scaling(
             let opts = RunOptions {
                 threads: Some(t),
                 resume: false,
+                part_runs: None,
             };
             let report = run_whole(study, &scratch, &opts, true, crate::sweep::Progress::NONE)
                 .with_context(|| format!("running {} on {t} threads", study.name()))?;

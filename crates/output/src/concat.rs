@@ -12,17 +12,22 @@
 //! expensive model) are decoded and encoded again, one group at a time.
 
 use std::fs::File;
+use std::io::{Read, Seek, SeekFrom, Write};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use parquet::arrow::ArrowWriter;
+use parquet::arrow::{ArrowSchemaConverter, ArrowWriter, add_encoded_arrow_schema_to_metadata};
 use parquet::arrow::arrow_reader::{
     ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReaderBuilder,
 };
 use parquet::arrow::arrow_writer::{ArrowColumnWriter, ArrowRowGroupWriterFactory, compute_leaves};
 use parquet::column::writer::ColumnCloseResult;
-use parquet::file::metadata::{PageIndexPolicy, ParquetMetaData, ParquetMetaDataReader};
+use parquet::file::metadata::{
+    PageIndexPolicy, ParquetMetaData, ParquetMetaDataBuilder, ParquetMetaDataReader,
+    ParquetMetaDataWriter,
+};
+use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
 
 use crate::atomic::PartialFile;
@@ -103,6 +108,98 @@ pub fn concat_runs(
         partial.discard();
     }
     result
+}
+
+/// Makes the runs table `piece`, which holds the runs `runs` with its row groups on the
+/// grid, into `<dir>/<name>` without copying it: the piece's footer is written again with
+/// `metadata` (plus the units note) as its key-value and arrow schema metadata, exactly as
+/// [`concat_runs`] of that one piece would write them, and the file is fsynced and renamed.
+/// The piece's name is gone afterwards. The join of a table that is a single part.
+///
+/// The rows, the row groups and their page indexes stay where they are. Until the new footer
+/// is whole the piece is unreadable: a crash there costs the piece (a resume computes it
+/// again), never a table that looks complete.
+pub fn adopt_runs(
+    piece: &Path,
+    runs: Range<u64>,
+    dir: &Path,
+    name: &str,
+    metadata: Vec<(String, String)>,
+) -> Result<PathBuf, OutputError> {
+    let metadata = crate::with_units_note(metadata);
+    let schema = runs_schema().with_metadata(crate::schema_metadata(&metadata));
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(piece)
+        .map_err(|e| OutputError::io(piece, "cannot open", e))?;
+    let parquet = |e| OutputError::parquet(piece, e);
+    let meta = ParquetMetaDataReader::new()
+        .with_page_index_policy(PageIndexPolicy::Skip)
+        .parse_and_finish(&file)
+        .map_err(parquet)?;
+    let expected = ArrowSchemaConverter::new().convert(&schema).map_err(parquet)?;
+    if meta.file_metadata().schema_descr().root_schema() != expected.root_schema() {
+        return Err(OutputError::schema(
+            piece,
+            "*",
+            "the piece's parquet schema differs from the runs table's",
+        ));
+    }
+    let grid = ROW_GROUP_ROWS as u64;
+    let mut start = runs.start;
+    for (i, rg) in meta.row_groups().iter().enumerate() {
+        let end = start + rg.num_rows().max(0) as u64;
+        let on_grid = ((start / grid + 1) * grid).min(runs.end) == end;
+        if !on_grid {
+            return Err(OutputError::schema(
+                piece,
+                "run_id",
+                format!("row group {i} (runs {start}..{end}) is not a row group of the table"),
+            ));
+        }
+        start = end;
+    }
+    if start != runs.end {
+        return Err(OutputError::schema(
+            piece,
+            "run_id",
+            format!("{} rows for runs {runs:?}", start - runs.start),
+        ));
+    }
+    // The key-value pairs as a writer sets them: the pairs, then `ARROW:schema` from the
+    // schema that carries them.
+    let mut props = WriterProperties::builder()
+        .set_key_value_metadata(Some(crate::file_key_values(&metadata)))
+        .build();
+    add_encoded_arrow_schema_to_metadata(&schema, &mut props);
+    let meta = ParquetMetaDataBuilder::new_from_metadata(meta)
+        .set_key_value_metadata(props.key_value_metadata().cloned())
+        .build();
+    let mut footer = Vec::new();
+    ParquetMetaDataWriter::new(&mut footer, &meta)
+        .finish()
+        .map_err(parquet)?;
+    // The old footer is the file's last 8 + length bytes (length, then "PAR1").
+    let io = |what: &'static str| move |e| OutputError::io(piece, what, e);
+    let len = file.metadata().map_err(io("cannot stat"))?.len();
+    let mut tail = [0u8; 8];
+    file.seek(SeekFrom::Start(len.saturating_sub(8)))
+        .and_then(|_| file.read_exact(&mut tail))
+        .map_err(io("cannot read the footer of"))?;
+    let old = u64::from(u32::from_le_bytes(tail[..4].try_into().expect("4 bytes")));
+    let data_end = len.checked_sub(8 + old).ok_or_else(|| {
+        OutputError::schema(piece, "*", "has a footer longer than the file")
+    })?;
+    file.set_len(data_end)
+        .and_then(|_| file.seek(SeekFrom::Start(data_end)))
+        .and_then(|_| file.write_all(&footer))
+        .map_err(io("cannot write the footer of"))?;
+    PartialFile {
+        partial: piece.to_path_buf(),
+        target: dir.join(name),
+    }
+    .commit(&file)
 }
 
 /// A group of the grid being encoded from decoded rows.
@@ -283,5 +380,93 @@ impl Join<'_> {
             .close()
             .map_err(|e| OutputError::parquet(self.out, e))?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::{TempDir, layout, sample_rows};
+    use crate::{RunsWriter, data_digest, read_metadata};
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use splash_core::{Row, RowSink};
+
+    /// Every key-value pair of the footer, `ARROW:schema` included.
+    fn all_pairs(path: &Path) -> Vec<(String, Option<String>)> {
+        let reader = SerializedFileReader::new(File::open(path).unwrap()).unwrap();
+        let kv = reader.metadata().file_metadata().key_value_metadata().cloned();
+        kv.unwrap_or_default()
+            .into_iter()
+            .map(|kv| (kv.key, kv.value))
+            .collect()
+    }
+
+    /// A piece that starts off the grid (as a shard's part does), written by the streaming
+    /// writer, adopted as a table: the same rows, row groups and metadata as the join of that
+    /// one piece, and the piece's name is gone.
+    #[test]
+    fn an_adopted_piece_is_its_join() {
+        let tmp = TempDir::new("adopt");
+        let r = ROW_GROUP_ROWS as u64;
+        let runs = r - 1000..2 * r + 500;
+        let mut rows = sample_rows(runs.end as usize);
+        rows.drain(..runs.start as usize);
+        let piece_meta = vec![("splash.part".to_string(), "yes".to_string())];
+        // Chunks across the grid's lines, and chunks that end on them: cut on the grid alike.
+        let across: Vec<&[Row]> = rows.chunks(30_000).collect();
+        let on = vec![&rows[..1000], &rows[1000..1000 + r as usize], &rows[1000 + r as usize..]];
+        let mut pieces = Vec::new();
+        for (k, chunks) in [across, on].into_iter().enumerate() {
+            let name = format!("piece-{k}.parquet");
+            let mut w =
+                RunsWriter::create_named(tmp.path(), &name, layout(), piece_meta.clone()).unwrap();
+            for c in chunks {
+                w.write_rows(c).unwrap();
+            }
+            let piece = w.finish().unwrap();
+            assert_eq!(row_group_rows(&piece).unwrap(), [1000, r, 500], "cut on the grid");
+            pieces.push(piece);
+        }
+        let piece = pieces.pop().unwrap();
+
+        let meta = vec![
+            ("splash.seed".to_string(), "7".to_string()),
+            ("splash.status_counts".to_string(), "ok=1".to_string()),
+        ];
+        let joined = concat_runs(
+            &[(piece.as_path(), runs.clone())],
+            tmp.path(),
+            "joined.parquet",
+            meta.clone(),
+        )
+        .unwrap();
+        let adopted = adopt_runs(&piece, runs.clone(), tmp.path(), "adopted.parquet", meta)
+            .unwrap();
+        assert!(!piece.exists());
+        assert_eq!(data_digest(&adopted, &[]).unwrap(), data_digest(&joined, &[]).unwrap());
+        assert_eq!(row_group_rows(&adopted).unwrap(), row_group_rows(&joined).unwrap());
+        assert_eq!(all_pairs(&adopted), all_pairs(&joined));
+        assert_eq!(read_metadata(&adopted).unwrap()[0].0, "splash.seed");
+    }
+
+    /// A piece whose groups are not the table's, or whose rows are not its runs, is refused
+    /// and left as it was.
+    #[test]
+    fn a_piece_off_the_grid_is_not_adopted() {
+        let tmp = TempDir::new("adopt-refused");
+        let rows = sample_rows(3000);
+        let mut w = RunsWriter::create_named(tmp.path(), "piece.parquet", layout(), vec![])
+            .unwrap();
+        w.write_rows(&rows).unwrap();
+        let piece = w.finish().unwrap();
+        let before = std::fs::read(&piece).unwrap();
+        // One row too many, and a group across the grid's line at R.
+        let r = ROW_GROUP_ROWS as u64;
+        for runs in [0..2999, r - 10..r + 2990] {
+            let e = adopt_runs(&piece, runs, tmp.path(), "t.parquet", vec![]).unwrap_err();
+            assert!(e.to_string().contains("run_id"), "{e}");
+        }
+        assert_eq!(std::fs::read(&piece).unwrap(), before);
+        assert!(!tmp.path().join("t.parquet").exists());
     }
 }

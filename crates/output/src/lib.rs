@@ -55,7 +55,7 @@ mod table;
 pub mod testutil;
 
 pub use atomic::{create_dir_durably, sync_dir};
-pub use concat::{concat_runs, row_group_rows};
+pub use concat::{adopt_runs, concat_runs, row_group_rows};
 pub use digest::data_digest;
 pub use error::OutputError;
 pub use footer::{RowsProblem, RunsFooter};

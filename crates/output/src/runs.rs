@@ -391,19 +391,43 @@ impl RowSink for RunsWriter {
         if rows.is_empty() {
             return Ok(());
         }
-        let result = self.batch(rows).and_then(|batch| {
-            let writer = self
-                .writer
-                .as_mut()
-                .expect("the writer is present until finish");
-            writer
-                .write(&batch)
-                .map_err(|e| OutputError::parquet(&self.file.partial, e))
-        });
+        let result = self.write_on_grid(rows);
         // An unknown model index is caught before anything is written, but treating every
         // error alike keeps the rule simple: a failed chunk means an incomplete file.
         self.poisoned = result.is_err();
         result
+    }
+}
+
+impl RunsWriter {
+    /// Writes `rows`, ending a row group wherever run_id reaches a multiple of
+    /// [`ROW_GROUP_ROWS`]: every runs table's groups are on that grid, whatever run it starts
+    /// at (a shard's part starts anywhere), so that a table joined from pieces copies whole
+    /// groups, and a part that is a whole table is already the table.
+    fn write_on_grid(&mut self, mut rows: &[Row]) -> Result<(), OutputError> {
+        let grid = ROW_GROUP_ROWS as u64;
+        while let Some(first) = rows.first() {
+            let end = (first.run_id / grid + 1) * grid;
+            let take = rows
+                .iter()
+                .position(|r| r.run_id >= end)
+                .unwrap_or(rows.len());
+            let batch = self.batch(&rows[..take])?;
+            let writer = self
+                .writer
+                .as_mut()
+                .expect("the writer is present until finish");
+            let path = &self.file.partial;
+            writer
+                .write(&batch)
+                .map_err(|e| OutputError::parquet(path, e))?;
+            // The group ends here if the next row is past the line, or this chunk ends on it.
+            if take < rows.len() || rows[take - 1].run_id + 1 == end {
+                writer.flush().map_err(|e| OutputError::parquet(path, e))?;
+            }
+            rows = &rows[take..];
+        }
+        Ok(())
     }
 }
 

@@ -9,10 +9,12 @@
 //! temporary and unusable ones, and computes only the missing parts.
 //!
 //! Parts are fixed ranges of run_id: multiples of [`part_runs`] (a power-of-two fraction of
-//! [`ROW_GROUP_ROWS`]), clipped to the run's range. So a part is never
-//! cut by how far an earlier session got, a resumed run knows every part's range before it
-//! looks, and for cheap models a part is exactly one row group of the final table, which the
-//! join copies without decoding.
+//! [`ROW_GROUP_ROWS`](splash_output::ROW_GROUP_ROWS) for a costly model, a power-of-two multiple of it for a cheap one),
+//! clipped to the run's range. So a part is never cut by how far an earlier session got, and
+//! a resumed run knows every part's range before it looks. Inside a part the row groups end on
+//! the final table's grid (multiples of [`ROW_GROUP_ROWS`](splash_output::ROW_GROUP_ROWS)): a part of a cheap model is whole
+//! row groups of the final table, which the join copies without decoding, and a table that is
+//! one part is not copied at all.
 
 use std::collections::VecDeque;
 use std::fs::File;
@@ -23,7 +25,7 @@ use std::thread::JoinHandle;
 
 use splash_core::{Row, RowSink, Tally};
 
-use splash_output::{ClosedRuns, ROW_GROUP_ROWS, RunsLayout, RunsWriter, create_dir_durably};
+use splash_output::{ClosedRuns, RunsLayout, RunsWriter, create_dir_durably};
 
 use crate::SweepError;
 use crate::piece::{
@@ -34,29 +36,34 @@ use crate::piece::{
 /// Work in one part, in single-core seconds by the models' cost hints.
 ///
 /// What a kill can lose is the parts in flight, so smaller parts lose less; but each part
-/// costs a file, two fsyncs and a footer, and parts smaller than a row group must be decoded
-/// and encoded again when the final table is joined. Ten seconds makes every ODE model's part
-/// a whole row group (2^17 runs of `shell-2dof` is about 4 s) and an SPH part a few runs.
+/// costs a file, two fsyncs and a footer, parts smaller than a row group must be decoded and
+/// encoded again when the final table is joined, and a table of several parts is copied
+/// once by the join. Ten seconds makes a `shell-2dof` part two row groups (2^18 runs, about
+/// 8 s), an SPH part a few runs, and a rigid study of up to 8 Mi runs one part, which
+/// becomes the table without a copy.
 pub const PART_WORK_S: f64 = 10.0;
 
 /// Name of the lock file inside a parts directory.
 const LOCK_FILE: &str = "lock";
 
 /// Runs per part for models whose mean cost hint is `mean_cost_s` seconds a run: the
-/// largest of 2^17, 2^16, …, 1 whose work is at most [`PART_WORK_S`], so that parts tile
-/// the final table's row groups exactly.
+/// largest of 1, 2, 4, …, 2^17 ([`ROW_GROUP_ROWS`](splash_output::ROW_GROUP_ROWS)), then 2, 4, 8, … row groups, whose work
+/// is at most [`PART_WORK_S`] (one run at least), so that parts tile the final table's row
+/// groups exactly.
 ///
 /// ```
 /// use splash_output::ROW_GROUP_ROWS;
 /// use splash_sweep::part_runs;
-/// assert_eq!(part_runs(1e-6), ROW_GROUP_ROWS as u64); // rigid models: a row group a part
+/// assert_eq!(part_runs(1e-6), 64 * ROW_GROUP_ROWS as u64); // rigid models: 8 Mi runs
+/// assert_eq!(part_runs(3e-5), 2 * ROW_GROUP_ROWS as u64); // shell-2dof: 7.9 s a part
 /// assert_eq!(part_runs(1.5), 4); // SPH: 6 s of work a part
 /// assert_eq!(part_runs(100.0), 1);
 /// ```
 pub fn part_runs(mean_cost_s: f64) -> u64 {
-    let mut n = ROW_GROUP_ROWS as u64;
-    while n > 1 && n as f64 * mean_cost_s > PART_WORK_S {
-        n /= 2;
+    let mut n = 1u64;
+    // A zero or non-finite hint would never stop doubling: 2^40 runs is past any study.
+    while n < 1 << 40 && (2 * n) as f64 * mean_cost_s <= PART_WORK_S {
+        n *= 2;
     }
     n
 }
@@ -462,6 +469,7 @@ impl RowSink for PartsWriter {
 mod tests {
     use super::*;
     use crate::piece::STUDY_HASH_KEY;
+    use splash_output::ROW_GROUP_ROWS;
     use splash_output::testutil::{TempDir, layout, sample_rows};
 
     /// What a scan checks parts against: study hash "h", no extra keys.
@@ -486,16 +494,22 @@ mod tests {
         v
     }
 
+    /// Parts are the largest power of two of runs within the work of a part: fractions of a
+    /// row group for a costly model, whole row groups for a cheap one, so that they tile the
+    /// table's row groups either way.
     #[test]
-    fn part_sizes_are_powers_of_two_up_to_a_row_group() {
-        assert_eq!(part_runs(0.0), ROW_GROUP_ROWS as u64);
-        assert_eq!(part_runs(3e-5), ROW_GROUP_ROWS as u64);
+    fn part_sizes_are_powers_of_two_that_tile_the_row_groups() {
+        let r = ROW_GROUP_ROWS as u64;
         assert_eq!(part_runs(1e-4), 65536);
-        for c in [1e-7, 1e-5, 1e-3, 0.1, 1.5, 40.0] {
+        assert_eq!(part_runs(3e-5), 2 * r);
+        assert_eq!(part_runs(1e-6), 64 * r);
+        assert_eq!(part_runs(0.0), 1 << 40, "a zero hint stops somewhere");
+        assert_eq!(part_runs(f64::NAN), 1);
+        for c in [1e-7, 1e-6, 1e-5, 1e-3, 0.1, 1.5, 40.0] {
             let n = part_runs(c);
-            assert!(n.is_power_of_two() && (ROW_GROUP_ROWS as u64).is_multiple_of(n));
+            assert!(n.is_power_of_two() && (r.is_multiple_of(n) || n.is_multiple_of(r)));
             assert!(n == 1 || n as f64 * c <= PART_WORK_S);
-            assert!(n == ROW_GROUP_ROWS as u64 || 2.0 * n as f64 * c > PART_WORK_S);
+            assert!(2.0 * n as f64 * c > PART_WORK_S);
         }
         assert_eq!(part_ranges(10, 0..10), vec![0..10]);
         assert_eq!(part_ranges(10, 5..5), Vec::<Range<u64>>::new());

@@ -16,7 +16,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use splash_core::{Case, Tally};
-use splash_output::RUNS_FILE;
+use splash_output::{RUNS_FILE, adopt_runs};
 
 use crate::SweepError;
 use crate::join::concat_pieces;
@@ -35,6 +35,9 @@ pub struct RunOptions {
     pub threads: Option<usize>,
     /// Continue an interrupted run: keep its checked parts, compute the rest.
     pub resume: bool,
+    /// Runs per part (default: [`part_runs`] of the models' mean cost hint). A resume with
+    /// another size finds no part of its own and computes everything again.
+    pub part_runs: Option<u64>,
 }
 
 /// Where one table of a sweep goes and which runs it holds.
@@ -183,7 +186,10 @@ pub fn compute_table<P: Fn(u64) -> Case + Sync>(
             threads,
         });
     }
-    let part = part_runs(t.mean_cost_s());
+    let part = opts
+        .part_runs
+        .unwrap_or_else(|| part_runs(t.mean_cost_s()))
+        .max(1);
     let scan = parts_to_compute(&parts, part, &spec, opts.resume, report)?;
     let kept = scan.tally().runs;
     let metadata = t.part_metadata(threads, &target.extra);
@@ -330,14 +336,22 @@ fn join_parts<P: Fn(u64) -> Case + Sync>(
         .iter()
         .fold(Tally::default(), |acc, p| acc.merged(&p.tally));
     let metadata = t.metadata(&pieces, &target.runs, &tally, &target.extra);
-    let table =
-        concat_pieces(&pieces, &target.dir, &target.name, metadata.clone()).map_err(|source| {
-            SweepError::Join {
-                what: "parts",
-                table: target.path(),
-                source,
-            }
-        })?;
+    // A table that is one part (a cheap model's whole run) becomes that part, not a copy.
+    let joined = match pieces.as_slice() {
+        [one] if one.runs == target.runs => adopt_runs(
+            &one.path,
+            one.runs.clone(),
+            &target.dir,
+            &target.name,
+            metadata.clone(),
+        ),
+        _ => concat_pieces(&pieces, &target.dir, &target.name, metadata.clone()),
+    };
+    let table = joined.map_err(|source| SweepError::Join {
+        what: "parts",
+        table: target.path(),
+        source,
+    })?;
     Ok(TableDone {
         table,
         metadata,
