@@ -536,15 +536,24 @@ fn summarize(
     runs: &Path,
     metadata: Vec<(String, String)>,
 ) -> Result<(PathBuf, Option<PathBuf>, Option<PathBuf>)> {
-    let summary = write_summary(
-        runs,
-        &SummaryOptions {
-            g_limit: study.g_limit(),
-        },
-        metadata.clone(),
-    )
-    .context("writing summary.parquet")?;
-    let figure = crate::plot::peak_histogram(study, runs).context("drawing peak_g.png")?;
+    // The figure reads runs.parquet on its own while the summary reduces it: two passes at
+    // once, the figure's in the summary's idle moments (opening, writing its file).
+    let (summary, figure) = std::thread::scope(|s| {
+        let figure = s.spawn(|| crate::plot::peak_histogram(study, runs));
+        let summary = write_summary(
+            runs,
+            &SummaryOptions {
+                g_limit: study.g_limit(),
+            },
+            metadata.clone(),
+        );
+        let figure = figure
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (summary, figure)
+    });
+    let summary = summary.context("writing summary.parquet")?;
+    let figure = figure.context("drawing peak_g.png")?;
     // A Saltelli design's runs also give Sobol indices, with bootstrap intervals drawn from
     // the study's seed (so they are as reproducible as the runs).
     let sobol = match study.saltelli() {
@@ -584,6 +593,15 @@ fn progress_bar(total: u64, quiet: bool) -> ProgressBar {
         .progress_chars("=> "),
     );
     bar
+}
+
+/// "1 thread", "2 threads".
+pub(crate) fn threads_phrase(n: usize) -> String {
+    if n == 1 {
+        "1 thread".to_string()
+    } else {
+        format!("{n} threads")
+    }
 }
 
 /// The `status` line of a report: the count of each status that occurs.
@@ -628,10 +646,10 @@ impl RunReport {
             )
         };
         println!(
-            "study {}: {} runs in {secs:.2} s on {} threads ({rate})",
+            "study {}: {} runs in {secs:.2} s on {} ({rate})",
             study.name(),
             tally.runs,
-            self.threads,
+            threads_phrase(self.threads),
         );
         print_status(tally);
         self.print_files();

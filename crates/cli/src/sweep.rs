@@ -271,12 +271,12 @@ pub fn run_shard(
     let secs = started.elapsed().as_secs_f64();
     let points = shard.points(study.n_points());
     println!(
-        "study {} shard {shard}: {} runs (points {}..{}) in {secs:.2} s on {} threads",
+        "study {} shard {shard}: {} runs (points {}..{}) in {secs:.2} s on {}",
         study.name(),
         done.tally.runs,
         points.start,
         points.end,
-        done.threads
+        crate::threads_phrase(done.threads)
     );
     crate::print_status(&done.tally);
     if done.kept > 0 {
