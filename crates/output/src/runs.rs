@@ -224,11 +224,11 @@ impl RunsWriter {
 
     /// One arrow batch for `rows`, in the schema's column order.
     ///
-    /// One pass over the rows fills every column, each a plain `Vec` allocated with its final
+    /// One walk over the rows fills every column, each a plain `Vec` allocated with its final
     /// size (one allocation per column per chunk, none per cell) and handed to arrow without a
-    /// copy. One pass rather than one per column because a `Row` is ~470 bytes, so a chunk is
-    /// megabytes and every extra pass reads it again from L3 or memory. Measured per 10^6 rows:
-    /// 0.19 s with arrow's builders and a pass per column, 0.07–0.11 s like this.
+    /// copy. One walk rather than a pass per column because a `Row` is ~660 bytes, so a chunk
+    /// is megabytes and every extra pass reads it again from L3 or memory. Measured per 10^6
+    /// rows: 0.19 s with arrow's builders and a pass per column, 0.07–0.11 s like this.
     fn batch(&self, rows: &[Row]) -> Result<RecordBatch, OutputError> {
         let n = rows.len();
         let models = &self.layout.models;
@@ -255,9 +255,12 @@ impl RunsWriter {
         // per row those loop-carried loads and stores, not the data, were the cost. A null's
         // slot keeps the 0.0 filler: it is masked by the validity bitmap and never reaches the
         // file. Validity is gathered as one bit mask per row and packed into bitmaps at the
-        // end, cheaper than one bitmap builder per column per cell. A first pass finds the
-        // masks; a column null in every row of the chunk (most of them: a model fills a few
-        // outputs, a body has a few inputs) is then never filled at all.
+        // end, cheaper than one bitmap builder per column per cell. A column null in every row
+        // of the chunk (most of them: a model fills a few outputs, a body has a few inputs) is
+        // never allocated. The rows go in blocks that stay in the core's cache between the
+        // block's two steps: the masks, which say which columns it fills (a column is
+        // allocated at the first block that has a value in it), then the values.
+        const BLOCK: usize = 1024;
         let mut run_id = Vec::with_capacity(n);
         let mut point_id = Vec::with_capacity(n);
         let mut elapsed = vec![0.0f64; n];
@@ -265,41 +268,53 @@ impl RunsWriter {
         let mut outputs_valid: Vec<u32> = Vec::with_capacity(n);
         const { assert!(N_INPUTS <= 32 && N_OUTPUTS <= 32) };
         let (mut any_in, mut any_out) = (0u32, 0u32);
-        for (i, r) in rows.iter().enumerate() {
-            run_id.push(r.run_id);
-            point_id.push(r.point_id);
-            model.append_value(&models[r.model as usize]);
-            status.append_value(r.status.as_str());
-            message.append_option(r.message.as_deref());
-            elapsed[i] = r.elapsed_s;
-            let mask =
-                (0..N_INPUTS).fold(0u32, |m, c| m | u32::from(r.inputs.get(c).is_some()) << c);
-            inputs_valid.push(mask);
-            any_in |= mask;
-            let mask = r
-                .record
-                .values()
-                .iter()
-                .enumerate()
-                .fold(0u32, |m, (c, v)| m | u32::from(v.is_some()) << c);
-            outputs_valid.push(mask);
-            any_out |= mask;
-        }
-        let column = |any: u32, c: usize| (any >> c & 1 != 0).then(|| vec![0.0f64; n]);
-        let mut inputs: [Option<Vec<f64>>; N_INPUTS] = std::array::from_fn(|c| column(any_in, c));
-        let mut outputs: [Option<Vec<f64>>; N_OUTPUTS] =
-            std::array::from_fn(|c| column(any_out, c));
-        let filled_in: Vec<usize> = (0..N_INPUTS).filter(|&c| any_in >> c & 1 != 0).collect();
-        let filled_out: Vec<usize> = (0..N_OUTPUTS).filter(|&c| any_out >> c & 1 != 0).collect();
-        for (i, r) in rows.iter().enumerate() {
-            for &c in &filled_in {
-                if let (Some(col), Some(v)) = (inputs[c].as_mut(), r.inputs.get(c)) {
-                    col[i] = v;
+        let mut inputs: [Option<Vec<f64>>; N_INPUTS] = std::array::from_fn(|_| None);
+        let mut outputs: [Option<Vec<f64>>; N_OUTPUTS] = std::array::from_fn(|_| None);
+        let (mut filled_in, mut filled_out) = (Vec::new(), Vec::new());
+        for (b, block) in rows.chunks(BLOCK).enumerate() {
+            let start = b * BLOCK;
+            let (mut block_in, mut block_out) = (0u32, 0u32);
+            for (i, r) in block.iter().enumerate() {
+                run_id.push(r.run_id);
+                point_id.push(r.point_id);
+                model.append_value(&models[r.model as usize]);
+                status.append_value(r.status.as_str());
+                message.append_option(r.message.as_deref());
+                elapsed[start + i] = r.elapsed_s;
+                let mask =
+                    (0..N_INPUTS).fold(0u32, |m, c| m | u32::from(r.inputs.get(c).is_some()) << c);
+                inputs_valid.push(mask);
+                block_in |= mask;
+                let mask = Output::ALL.iter().enumerate().fold(0u32, |m, (c, &o)| {
+                    m | u32::from(r.record[o].is_some()) << c
+                });
+                outputs_valid.push(mask);
+                block_out |= mask;
+            }
+            if block_in & !any_in != 0 {
+                any_in |= block_in;
+                filled_in = (0..N_INPUTS).filter(|&c| any_in >> c & 1 != 0).collect();
+                for &c in &filled_in {
+                    inputs[c].get_or_insert_with(|| vec![0.0f64; n]);
                 }
             }
-            for &c in &filled_out {
-                if let (Some(col), Some(v)) = (outputs[c].as_mut(), r.record[Output::ALL[c]]) {
-                    col[i] = v;
+            if block_out & !any_out != 0 {
+                any_out |= block_out;
+                filled_out = (0..N_OUTPUTS).filter(|&c| any_out >> c & 1 != 0).collect();
+                for &c in &filled_out {
+                    outputs[c].get_or_insert_with(|| vec![0.0f64; n]);
+                }
+            }
+            for (i, r) in block.iter().enumerate() {
+                for &c in &filled_in {
+                    if let (Some(col), Some(v)) = (inputs[c].as_mut(), r.inputs.get(c)) {
+                        col[start + i] = v;
+                    }
+                }
+                for &c in &filled_out {
+                    if let (Some(col), Some(v)) = (outputs[c].as_mut(), r.record[Output::ALL[c]]) {
+                        col[start + i] = v;
+                    }
                 }
             }
         }
