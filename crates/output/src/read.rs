@@ -6,10 +6,11 @@
 
 use std::fs::File;
 use std::path::Path;
+use std::sync::Arc;
 
 use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, Int32Type, UInt64Type};
-use arrow_array::{Array, ArrowPrimitiveType, Float64Array, RecordBatch, StringArray};
+use arrow_array::{Array, ArrowPrimitiveType, Float64Array, RecordBatch};
 use arrow_schema::{DataType, SchemaRef};
 use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::{
@@ -234,26 +235,32 @@ impl<'a> Columns<'a> {
     }
 
     /// The first pass over a runs table: the models and statuses of every run.
+    ///
+    /// Both columns are dictionary-encoded in the file and read as arrow dictionaries: a
+    /// batch's few names are looked up once and each run is its key, no string per run.
     pub(crate) fn models_and_statuses(&self) -> Result<Statuses, OutputError> {
-        let reader = self.reader(&["model", "status"], Some(&DataType::Utf8))?;
+        let names = ["model", "status"];
+        let reader = self.dictionary_reader(&names)?;
         let mut models: Vec<String> = Vec::new();
         let mut by_status: Vec<[u64; N_STATUSES]> = Vec::new();
         let mut codes: Vec<u16> = Vec::new();
         for batch in self.batches(reader) {
             let batch = batch?;
-            let model: &StringArray = batch.column(0).as_string();
-            let status: &StringArray = batch.column(1).as_string();
-            for i in 0..batch.num_rows() {
-                if model.is_null(i) || status.is_null(i) {
-                    let c = if model.is_null(i) { "model" } else { "status" };
+            let model = batch.column(0).as_dictionary::<Int32Type>();
+            let status = batch.column(1).as_dictionary::<Int32Type>();
+            for (c, col) in names.iter().zip([model, status]) {
+                if let Some(i) = (0..col.len()).find(|&i| col.is_null(i)) {
                     return Err(OutputError::schema(
                         self.path,
                         c,
-                        format!("null in run {}", codes.len()),
+                        format!("null in run {}", codes.len() + i),
                     ));
                 }
-                let name = model.value(i);
-                // Studies have a handful of models: a linear scan beats hashing here.
+            }
+            // This batch's dictionary entries as model indices and statuses.
+            let mut model_of = Vec::new();
+            for name in model.values().as_string::<i32>().iter() {
+                let name = name.unwrap_or_default();
                 let m = match models.iter().position(|s| s == name) {
                     Some(m) => m,
                     None if models.len() < NOT_OK as usize => {
@@ -269,15 +276,22 @@ impl<'a> Columns<'a> {
                         ));
                     }
                 };
-                let Some(st) = Status::from_name(status.value(i)) else {
+                model_of.push(m);
+            }
+            let status_of: Vec<Option<Status>> = status
+                .values()
+                .as_string::<i32>()
+                .iter()
+                .map(|s| Status::from_name(s.unwrap_or_default()))
+                .collect();
+            for (m, s) in model.keys().values().iter().zip(status.keys().values()) {
+                let m = model_of[*m as usize];
+                let Some(st) = status_of[*s as usize] else {
+                    let name = status.values().as_string::<i32>().value(*s as usize);
                     return Err(OutputError::schema(
                         self.path,
                         "status",
-                        format!(
-                            "unknown status {:?} in run {}",
-                            status.value(i),
-                            codes.len()
-                        ),
+                        format!("unknown status {name:?} in run {}", codes.len()),
                     ));
                 };
                 by_status[m][st as usize] += 1;
@@ -289,6 +303,42 @@ impl<'a> Columns<'a> {
             codes,
             by_status,
         })
+    }
+
+    /// A reader of the named text columns (Utf8 in the file) as dictionaries of Int32 keys.
+    fn dictionary_reader(&self, names: &[&str]) -> Result<ParquetRecordBatchReader, OutputError> {
+        let mut fields: Vec<arrow_schema::FieldRef> = self.schema.fields().iter().cloned().collect();
+        let mut roots = Vec::with_capacity(names.len());
+        for &name in names {
+            let i = self.index_of(name)?;
+            let found = fields[i].data_type();
+            if found != &DataType::Utf8 {
+                return Err(OutputError::schema(
+                    self.path,
+                    name,
+                    format!("has type {found}, expected {}", DataType::Utf8),
+                ));
+            }
+            let ty = DataType::Dictionary(Box::new(DataType::Int32), Box::new(DataType::Utf8));
+            fields[i] = Arc::new(fields[i].as_ref().clone().with_data_type(ty));
+            roots.push(i);
+        }
+        let schema = Arc::new(arrow_schema::Schema::new_with_metadata(
+            fields,
+            self.schema.metadata().clone(),
+        ));
+        let footer = ArrowReaderMetadata::try_new(
+            self.footer.metadata().clone(),
+            ArrowReaderOptions::new().with_schema(schema),
+        )
+        .map_err(|e| OutputError::parquet(self.path, e))?;
+        let builder = ParquetRecordBatchReaderBuilder::new_with_metadata(Self::file(self.path)?, footer);
+        let mask = ProjectionMask::roots(builder.parquet_schema(), roots);
+        builder
+            .with_projection(mask)
+            .with_batch_size(READ_BATCH)
+            .build()
+            .map_err(|e| OutputError::parquet(self.path, e))
     }
 
     /// A pass over one output of a runs table: the non-null values of `output` of the ok runs
