@@ -47,7 +47,7 @@ pub enum RunnerError<E: std::error::Error + 'static> {
         #[source]
         source: E,
     },
-    /// The writer thread panicked.
+    /// The sink panicked while writing a chunk.
     #[error("the row writer panicked")]
     WriterPanicked,
 }
@@ -63,8 +63,9 @@ pub fn chunk_runs(models: &[&dyn Model], case: &Case) -> u64 {
 }
 
 /// Run every point of the plan through every model on the current rayon pool, streaming rows
-/// in run_id order to `sink` (on a writer thread, so writing overlaps computing). `progress`
-/// is called on the calling thread with the number of runs done after each chunk.
+/// in run_id order to `sink` (a chunk is written while the next is computed, on the same
+/// pool). `progress` is called on the calling thread with the number of runs done after each
+/// chunk.
 pub fn run<P, S>(
     plan: &Plan<'_, P>,
     sink: S,
@@ -72,7 +73,7 @@ pub fn run<P, S>(
 ) -> Result<(S, Tally), RunnerError<S::Error>>
 where
     P: Fn(u64) -> Case + Sync,
-    S: RowSink + 'static,
+    S: RowSink,
 {
     let all = 0..plan.n_points * plan.models.len() as u64;
     run_ranges(plan, std::slice::from_ref(&all), sink, progress)
@@ -97,7 +98,7 @@ pub fn run_ranges<P, S>(
 ) -> Result<(S, Tally), RunnerError<S::Error>>
 where
     P: Fn(u64) -> Case + Sync,
-    S: RowSink + 'static,
+    S: RowSink,
 {
     let n_models = plan.models.len() as u64;
     let total = plan.n_points * n_models;
@@ -114,20 +115,14 @@ where
     } else {
         chunk_runs(plan.models, &(plan.point)(0)).max(1)
     };
-    // Two chunks in flight at most: memory is bounded by the chunk size, not the study size.
-    let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Row>>(1);
-    let writer = std::thread::spawn(move || {
-        let mut sink = sink;
-        let mut written = 0u64;
-        for rows in rx {
-            if let Err(source) = sink.write_rows(&rows) {
-                return Err((written, source));
-            }
-            written += rows.len() as u64;
-        }
-        Ok(sink)
-    });
+    // Chunk k is written while chunk k + 1 is computed, both on the pool (the writer is a
+    // worker's job like any other, so `--threads` counts every core the run keeps busy), and
+    // two chunks are in memory at most: memory is bounded by the chunk size, not the study.
+    let mut sink = sink;
+    let mut written = 0u64;
     let mut tally = Tally::default();
+    let mut pending: Option<Vec<Row>> = None;
+    let mut failed: Option<RunnerError<S::Error>> = None;
     'ranges: for range in ranges {
         let mut start = range.start;
         while start < range.end {
@@ -135,28 +130,57 @@ where
                 break 'ranges;
             }
             let end = ((start / chunk + 1) * chunk).min(range.end);
-            let rows = run_chunk(plan, start..end);
+            let previous = pending.take();
+            let (rows, wrote) = rayon::join(
+                || run_chunk(plan, start..end),
+                || write_chunk(&mut sink, previous),
+            );
+            match wrote {
+                Ok(n) => written += n,
+                Err(e) => {
+                    failed = Some(e);
+                    break 'ranges; // the rows computed meanwhile are dropped with the error
+                }
+            }
             for r in &rows {
                 tally.by_status[r.status as usize] += 1;
             }
             tally.runs += rows.len() as u64;
-            if tx.send(rows).is_err() {
-                break 'ranges; // the writer stopped: its error is collected below
-            }
+            pending = Some(rows);
             progress(tally.runs);
             start = end;
         }
     }
-    drop(tx);
-    match writer.join() {
-        Ok(Ok(sink)) => {
+    if failed.is_none() {
+        match write_chunk(&mut sink, pending.take()) {
+            Ok(n) => written += n,
+            Err(e) => failed = Some(e),
+        }
+    }
+    match failed {
+        None => {
             debug_assert!(
                 plan.stop.is_some()
                     || tally.runs == ranges.iter().map(|r| r.end - r.start).sum::<u64>()
             );
+            debug_assert_eq!(written, tally.runs);
             Ok((sink, tally))
         }
-        Ok(Err((written, source))) => Err(RunnerError::Sink { written, source }),
+        Some(RunnerError::Sink { source, .. }) => Err(RunnerError::Sink { written, source }),
+        Some(e) => Err(e),
+    }
+}
+
+/// Hands `rows` (if any) to the sink: how many were written, or the sink's error (with a
+/// count the caller fills in), or [`RunnerError::WriterPanicked`] if it panicked.
+fn write_chunk<S: RowSink>(
+    sink: &mut S,
+    rows: Option<Vec<Row>>,
+) -> Result<u64, RunnerError<S::Error>> {
+    let Some(rows) = rows else { return Ok(0) };
+    match catch_unwind(AssertUnwindSafe(|| sink.write_rows(&rows))) {
+        Ok(Ok(())) => Ok(rows.len() as u64),
+        Ok(Err(source)) => Err(RunnerError::Sink { written: 0, source }),
         Err(_) => Err(RunnerError::WriterPanicked),
     }
 }
@@ -318,6 +342,61 @@ mod tests {
             self.0.extend_from_slice(rows);
             Ok(())
         }
+    }
+
+    /// A sink that takes `ok_chunks` chunks, then fails (or panics) on the next.
+    struct Fails {
+        ok_chunks: usize,
+        panics: bool,
+        rows: u64,
+    }
+    impl RowSink for Fails {
+        type Error = std::io::Error;
+        fn write_rows(&mut self, rows: &[Row]) -> Result<(), Self::Error> {
+            if self.ok_chunks == 0 {
+                assert!(!self.panics, "the sink panics");
+                return Err(std::io::Error::other("disk full"));
+            }
+            self.ok_chunks -= 1;
+            self.rows += rows.len() as u64;
+            Ok(())
+        }
+    }
+
+    /// A sink that fails stops the run with its error and the rows it took; one that panics
+    /// stops it as `WriterPanicked`; neither takes the process down.
+    #[test]
+    fn a_failing_or_panicking_sink_stops_the_run_with_its_error() {
+        let models = [VK];
+        let n_points = 3 * chunk_runs(&models, &point(0)) + 5;
+        let plan = Plan {
+            models: &models,
+            n_points,
+            point,
+            stop: None,
+        };
+        let sink = Fails {
+            ok_chunks: 2,
+            panics: false,
+            rows: 0,
+        };
+        match run(&plan, sink, &mut |_| {}) {
+            Err(RunnerError::Sink { written, source }) => {
+                assert_eq!(written, 2 * chunk_runs(&models, &point(0)));
+                assert_eq!(source.to_string(), "disk full");
+            }
+            other => panic!("expected the sink's error, got {:?}", other.map(|r| r.1)),
+        }
+        let prev = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let sink = Fails {
+            ok_chunks: 1,
+            panics: true,
+            rows: 0,
+        };
+        let out = run(&plan, sink, &mut |_| {});
+        std::panic::set_hook(prev);
+        assert!(matches!(out, Err(RunnerError::WriterPanicked)));
     }
 
     fn point(i: u64) -> Case {
