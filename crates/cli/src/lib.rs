@@ -530,28 +530,26 @@ pub fn run_study(
 }
 
 /// summary.parquet and peak_g.png next to a finished runs.parquet: what `splash run` and
-/// `splash merge` both do once the runs are in one table.
+/// `splash merge` both do once the runs are in one table. On the current rayon pool.
 fn summarize(
     study: &Study,
     runs: &Path,
     metadata: Vec<(String, String)>,
 ) -> Result<(PathBuf, Option<PathBuf>, Option<PathBuf>)> {
     // The figure reads runs.parquet on its own while the summary reduces it: two passes at
-    // once, the figure's in the summary's idle moments (opening, writing its file).
-    let (summary, figure) = std::thread::scope(|s| {
-        let figure = s.spawn(|| crate::plot::peak_histogram(study, runs));
-        let summary = write_summary(
-            runs,
-            &SummaryOptions {
-                g_limit: study.g_limit(),
-            },
-            metadata.clone(),
-        );
-        let figure = figure
-            .join()
-            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        (summary, figure)
-    });
+    // once on the current pool, the figure's in the summary's idle moments.
+    let (figure, summary) = rayon::join(
+        || crate::plot::peak_histogram(study, runs),
+        || {
+            write_summary(
+                runs,
+                &SummaryOptions {
+                    g_limit: study.g_limit(),
+                },
+                metadata.clone(),
+            )
+        },
+    );
     let summary = summary.context("writing summary.parquet")?;
     let figure = figure.context("drawing peak_g.png")?;
     // A Saltelli design's runs also give Sobol indices, with bootstrap intervals drawn from

@@ -227,8 +227,9 @@ pub fn run_whole(
     }
     let target = TableTarget::whole(&dir, t.total_runs());
     let done = compute_table(&t, &target, &opts, &mut reporter(progress, asked_resume))?;
-    let (summary, figure, sobol) =
-        crate::summarize(study, &done.table, summary_metadata(&done.metadata))?;
+    // The tables after the runs take as many cores as the runs did.
+    let (summary, figure, sobol) = pool(opts.threads)?
+        .install(|| crate::summarize(study, &done.table, summary_metadata(&done.metadata)))?;
     Ok(crate::RunReport {
         tally: done.tally,
         computed: done.tally.runs - done.kept,
@@ -239,6 +240,14 @@ pub fn run_whole(
         figure,
         sobol,
     })
+}
+
+/// A pool of `threads` workers (default: one per core).
+fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .context("starting the worker threads")
 }
 
 /// `splash run STUDY --shard K/N [--resume]`: the shard's runs into
