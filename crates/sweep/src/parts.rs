@@ -303,8 +303,8 @@ struct Current {
 }
 
 /// Commits closed parts (fsync, rename, directory fsync) on a thread of its own, in order.
-/// The fsyncs are most of a commit's time, and the thread that encodes the rows is the
-/// pipeline's bottleneck: it hands a part over and goes on with the next.
+/// The fsyncs are most of a commit's time, spent waiting on the disk: the pool worker that
+/// encoded the part hands it over and goes back to work.
 #[derive(Debug)]
 struct Committer {
     tx: Option<mpsc::Sender<(ClosedRuns, Piece)>>,
