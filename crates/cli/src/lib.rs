@@ -536,20 +536,29 @@ fn summarize(
     runs: &Path,
     metadata: Vec<(String, String)>,
 ) -> Result<(PathBuf, Option<PathBuf>, Option<PathBuf>)> {
-    // The figure reads runs.parquet on its own while the summary reduces it: two passes at
-    // once on the current pool, the figure's in the summary's idle moments.
-    let (figure, summary) = rayon::join(
-        || crate::plot::peak_histogram(study, runs),
-        || {
-            write_summary(
-                runs,
-                &SummaryOptions {
-                    g_limit: study.g_limit(),
-                },
-                metadata.clone(),
-            )
-        },
-    );
+    // The figure reads runs.parquet on its own while the summary reduces it, on the current
+    // pool, when two columns of values fit in memory at once (each holds one, 8 bytes a run);
+    // one after the other above that.
+    let n_runs: u64 = splash_output::row_group_rows(runs)
+        .context("reading the runs table's footer")?
+        .iter()
+        .sum();
+    let summary = || {
+        write_summary(
+            runs,
+            &SummaryOptions {
+                g_limit: study.g_limit(),
+            },
+            metadata.clone(),
+        )
+    };
+    let figure = || crate::plot::peak_histogram(study, runs);
+    let (figure, summary) = if n_runs <= splash_output::PARALLEL_SUMMARY_MAX_RUNS as u64 {
+        rayon::join(figure, summary)
+    } else {
+        let s = summary();
+        (figure(), s)
+    };
     let summary = summary.context("writing summary.parquet")?;
     let figure = figure.context("drawing peak_g.png")?;
     // A Saltelli design's runs also give Sobol indices, with bootstrap intervals drawn from

@@ -63,7 +63,7 @@ pub use read::{for_each_batch, read_columns};
 pub use runs::{ClosedRuns, ROW_GROUP_ROWS, RunsLayout, RunsWriter, ZSTD_LEVEL, study_column_type};
 pub use sobol::{SOBOL_FILE, write_sobol};
 pub use splash_stats::Bootstrap;
-pub use summary::{SummaryOptions, status_column, write_summary};
+pub use summary::{PARALLEL_SUMMARY_MAX_RUNS, SummaryOptions, status_column, write_summary};
 pub use table::{Column, write_table};
 
 use std::fs::File;

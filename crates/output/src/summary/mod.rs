@@ -29,8 +29,9 @@ use stats::Stats;
 use table::SummaryRows;
 
 /// Runs up to which the summary reduces its outputs in parallel (a column of values at 8 bytes
-/// a run per pool thread in memory at once, 16 MB each at this size): one at a time above it.
-const PARALLEL_SUMMARY_MAX_RUNS: usize = 2_000_000;
+/// a run per pool thread in memory at once, 16 MB each at this size): one at a time above it,
+/// and a caller that would read another column beside the summary (the figure) waits too.
+pub const PARALLEL_SUMMARY_MAX_RUNS: usize = 2_000_000;
 
 pub use table::status_column;
 
