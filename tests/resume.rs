@@ -302,7 +302,11 @@ fn an_interrupted_shard_resumes_and_merges_into_the_uninterrupted_data() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let out = run_quiet(study, &dir, &[&PART_RUNS[..], &["--shard", "1/2", "--resume"]].concat());
+    let out = run_quiet(
+        study,
+        &dir,
+        &[&PART_RUNS[..], &["--shard", "1/2", "--resume"]].concat(),
+    );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
     assert!(kept(&out) >= 1, "{}", text(&out));
     // Only the killed write's temporary file is discarded, never the committed part.

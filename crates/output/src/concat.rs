@@ -17,11 +17,11 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use parquet::arrow::{ArrowSchemaConverter, ArrowWriter, add_encoded_arrow_schema_to_metadata};
 use parquet::arrow::arrow_reader::{
     ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReaderBuilder,
 };
 use parquet::arrow::arrow_writer::{ArrowColumnWriter, ArrowRowGroupWriterFactory, compute_leaves};
+use parquet::arrow::{ArrowSchemaConverter, ArrowWriter, add_encoded_arrow_schema_to_metadata};
 use parquet::column::writer::ColumnCloseResult;
 use parquet::file::metadata::{
     PageIndexPolicy, ParquetMetaData, ParquetMetaDataBuilder, ParquetMetaDataReader,
@@ -138,7 +138,9 @@ pub fn adopt_runs(
         .with_page_index_policy(PageIndexPolicy::Skip)
         .parse_and_finish(&file)
         .map_err(parquet)?;
-    let expected = ArrowSchemaConverter::new().convert(&schema).map_err(parquet)?;
+    let expected = ArrowSchemaConverter::new()
+        .convert(&schema)
+        .map_err(parquet)?;
     if meta.file_metadata().schema_descr().root_schema() != expected.root_schema() {
         return Err(OutputError::schema(
             piece,
@@ -188,9 +190,9 @@ pub fn adopt_runs(
         .and_then(|_| file.read_exact(&mut tail))
         .map_err(io("cannot read the footer of"))?;
     let old = u64::from(u32::from_le_bytes(tail[..4].try_into().expect("4 bytes")));
-    let data_end = len.checked_sub(8 + old).ok_or_else(|| {
-        OutputError::schema(piece, "*", "has a footer longer than the file")
-    })?;
+    let data_end = len
+        .checked_sub(8 + old)
+        .ok_or_else(|| OutputError::schema(piece, "*", "has a footer longer than the file"))?;
     file.set_len(data_end)
         .and_then(|_| file.seek(SeekFrom::Start(data_end)))
         .and_then(|_| file.write_all(&footer))
@@ -394,7 +396,11 @@ mod tests {
     /// Every key-value pair of the footer, `ARROW:schema` included.
     fn all_pairs(path: &Path) -> Vec<(String, Option<String>)> {
         let reader = SerializedFileReader::new(File::open(path).unwrap()).unwrap();
-        let kv = reader.metadata().file_metadata().key_value_metadata().cloned();
+        let kv = reader
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()
+            .cloned();
         kv.unwrap_or_default()
             .into_iter()
             .map(|kv| (kv.key, kv.value))
@@ -414,7 +420,11 @@ mod tests {
         let piece_meta = vec![("splash.part".to_string(), "yes".to_string())];
         // Chunks across the grid's lines, and chunks that end on them: cut on the grid alike.
         let across: Vec<&[Row]> = rows.chunks(30_000).collect();
-        let on = vec![&rows[..1000], &rows[1000..1000 + r as usize], &rows[1000 + r as usize..]];
+        let on = vec![
+            &rows[..1000],
+            &rows[1000..1000 + r as usize],
+            &rows[1000 + r as usize..],
+        ];
         let mut pieces = Vec::new();
         for (k, chunks) in [across, on].into_iter().enumerate() {
             let name = format!("piece-{k}.parquet");
@@ -424,7 +434,11 @@ mod tests {
                 w.write_rows(c).unwrap();
             }
             let piece = w.finish().unwrap();
-            assert_eq!(row_group_rows(&piece).unwrap(), [1000, r, 500], "cut on the grid");
+            assert_eq!(
+                row_group_rows(&piece).unwrap(),
+                [1000, r, 500],
+                "cut on the grid"
+            );
             pieces.push(piece);
         }
         let piece = pieces.pop().unwrap();
@@ -440,11 +454,17 @@ mod tests {
             meta.clone(),
         )
         .unwrap();
-        let adopted = adopt_runs(&piece, runs.clone(), tmp.path(), "adopted.parquet", meta)
-            .unwrap();
+        let adopted =
+            adopt_runs(&piece, runs.clone(), tmp.path(), "adopted.parquet", meta).unwrap();
         assert!(!piece.exists());
-        assert_eq!(data_digest(&adopted, &[]).unwrap(), data_digest(&joined, &[]).unwrap());
-        assert_eq!(row_group_rows(&adopted).unwrap(), row_group_rows(&joined).unwrap());
+        assert_eq!(
+            data_digest(&adopted, &[]).unwrap(),
+            data_digest(&joined, &[]).unwrap()
+        );
+        assert_eq!(
+            row_group_rows(&adopted).unwrap(),
+            row_group_rows(&joined).unwrap()
+        );
         assert_eq!(all_pairs(&adopted), all_pairs(&joined));
         assert_eq!(read_metadata(&adopted).unwrap()[0].0, "splash.seed");
     }
@@ -455,8 +475,8 @@ mod tests {
     fn a_piece_off_the_grid_is_not_adopted() {
         let tmp = TempDir::new("adopt-refused");
         let rows = sample_rows(3000);
-        let mut w = RunsWriter::create_named(tmp.path(), "piece.parquet", layout(), vec![])
-            .unwrap();
+        let mut w =
+            RunsWriter::create_named(tmp.path(), "piece.parquet", layout(), vec![]).unwrap();
         w.write_rows(&rows).unwrap();
         let piece = w.finish().unwrap();
         let before = std::fs::read(&piece).unwrap();

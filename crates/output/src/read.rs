@@ -59,13 +59,6 @@ impl<'a> Columns<'a> {
         File::open(path).map_err(|e| OutputError::io(path, "cannot open", e))
     }
 
-    fn builder(&self) -> Result<ParquetRecordBatchReaderBuilder<File>, OutputError> {
-        Ok(ParquetRecordBatchReaderBuilder::new_with_metadata(
-            Self::file(self.path)?,
-            self.footer.clone(),
-        ))
-    }
-
     /// Whether the footer's statistics say the column `name` is null in every row (an output
     /// no model of the study fills): its pages need not be decoded. False where a row group
     /// has no null count, or the name is not a leaf column.
@@ -108,6 +101,12 @@ impl<'a> Columns<'a> {
         names: &[&str],
         ty: Option<&DataType>,
     ) -> Result<ParquetRecordBatchReader, OutputError> {
+        let roots = self.roots(names, ty)?;
+        self.projected(self.footer.clone(), roots)
+    }
+
+    /// The indices of the named columns, each checked to have type `ty` when one is given.
+    fn roots(&self, names: &[&str], ty: Option<&DataType>) -> Result<Vec<usize>, OutputError> {
         let mut roots = Vec::with_capacity(names.len());
         for &name in names {
             let i = self.index_of(name)?;
@@ -121,7 +120,17 @@ impl<'a> Columns<'a> {
             }
             roots.push(i);
         }
-        let builder = self.builder()?;
+        Ok(roots)
+    }
+
+    /// A reader of the columns `roots` of the file read as `footer` says.
+    fn projected(
+        &self,
+        footer: ArrowReaderMetadata,
+        roots: Vec<usize>,
+    ) -> Result<ParquetRecordBatchReader, OutputError> {
+        let builder =
+            ParquetRecordBatchReaderBuilder::new_with_metadata(Self::file(self.path)?, footer);
         let mask = ProjectionMask::roots(builder.parquet_schema(), roots);
         builder
             .with_projection(mask)
@@ -307,21 +316,12 @@ impl<'a> Columns<'a> {
 
     /// A reader of the named text columns (Utf8 in the file) as dictionaries of Int32 keys.
     fn dictionary_reader(&self, names: &[&str]) -> Result<ParquetRecordBatchReader, OutputError> {
-        let mut fields: Vec<arrow_schema::FieldRef> = self.schema.fields().iter().cloned().collect();
-        let mut roots = Vec::with_capacity(names.len());
-        for &name in names {
-            let i = self.index_of(name)?;
-            let found = fields[i].data_type();
-            if found != &DataType::Utf8 {
-                return Err(OutputError::schema(
-                    self.path,
-                    name,
-                    format!("has type {found}, expected {}", DataType::Utf8),
-                ));
-            }
+        let roots = self.roots(names, Some(&DataType::Utf8))?;
+        let mut fields: Vec<arrow_schema::FieldRef> =
+            self.schema.fields().iter().cloned().collect();
+        for &i in &roots {
             let ty = DataType::Dictionary(Box::new(DataType::Int32), Box::new(DataType::Utf8));
             fields[i] = Arc::new(fields[i].as_ref().clone().with_data_type(ty));
-            roots.push(i);
         }
         let schema = Arc::new(arrow_schema::Schema::new_with_metadata(
             fields,
@@ -332,13 +332,7 @@ impl<'a> Columns<'a> {
             ArrowReaderOptions::new().with_schema(schema),
         )
         .map_err(|e| OutputError::parquet(self.path, e))?;
-        let builder = ParquetRecordBatchReaderBuilder::new_with_metadata(Self::file(self.path)?, footer);
-        let mask = ProjectionMask::roots(builder.parquet_schema(), roots);
-        builder
-            .with_projection(mask)
-            .with_batch_size(READ_BATCH)
-            .build()
-            .map_err(|e| OutputError::parquet(self.path, e))
+        self.projected(footer, roots)
     }
 
     /// A pass over one output of a runs table: the non-null values of `output` of the ok runs

@@ -285,9 +285,10 @@ impl RunsWriter {
                     (0..N_INPUTS).fold(0u32, |m, c| m | u32::from(r.inputs.get(c).is_some()) << c);
                 inputs_valid.push(mask);
                 block_in |= mask;
-                let mask = Output::ALL.iter().enumerate().fold(0u32, |m, (c, &o)| {
-                    m | u32::from(r.record[o].is_some()) << c
-                });
+                let mask = Output::ALL
+                    .iter()
+                    .enumerate()
+                    .fold(0u32, |m, (c, &o)| m | u32::from(r.record[o].is_some()) << c);
                 outputs_valid.push(mask);
                 block_out |= mask;
             }

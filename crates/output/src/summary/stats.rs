@@ -283,15 +283,24 @@ mod tests {
                 quantiles.map(f64::to_bits),
                 "n = {n}"
             );
-            let bits = |c: [Option<(f64, f64)>; 4]| c.map(|c| c.map(|(a, b)| (a.to_bits(), b.to_bits())));
+            let bits =
+                |c: [Option<(f64, f64)>; 4]| c.map(|c| c.map(|(a, b)| (a.to_bits(), b.to_bits())));
             assert_eq!(bits(fast.quantile_cis), bits(cis), "n = {n}");
             // Every rank at once, against the sort, on the counted path and on selection.
             let ranks: Vec<usize> = (0..n).step_by(n / 50 + 1).collect();
             let want: Vec<u64> = ranks.iter().map(|&r| sorted[r].to_bits()).collect();
             let got = order_statistics(&mut col.clone(), &ranks);
-            assert_eq!(got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), want, "n = {n}");
+            assert_eq!(
+                got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                want,
+                "n = {n}"
+            );
             let got = select_ranks(&mut col.clone(), &ranks);
-            assert_eq!(got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), want, "n = {n}");
+            assert_eq!(
+                got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                want,
+                "n = {n}"
+            );
             // statrs' moments, each its own pass.
             assert_eq!(fast.mean.to_bits(), col.iter().mean().to_bits(), "n = {n}");
             if n >= 2 {
