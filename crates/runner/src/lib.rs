@@ -348,17 +348,15 @@ mod tests {
     struct Fails {
         ok_chunks: usize,
         panics: bool,
-        rows: u64,
     }
     impl RowSink for Fails {
         type Error = std::io::Error;
-        fn write_rows(&mut self, rows: &[Row]) -> Result<(), Self::Error> {
+        fn write_rows(&mut self, _: &[Row]) -> Result<(), Self::Error> {
             if self.ok_chunks == 0 {
                 assert!(!self.panics, "the sink panics");
                 return Err(std::io::Error::other("disk full"));
             }
             self.ok_chunks -= 1;
-            self.rows += rows.len() as u64;
             Ok(())
         }
     }
@@ -378,7 +376,6 @@ mod tests {
         let sink = Fails {
             ok_chunks: 2,
             panics: false,
-            rows: 0,
         };
         match run(&plan, sink, &mut |_| {}) {
             Err(RunnerError::Sink { written, source }) => {
@@ -392,7 +389,6 @@ mod tests {
         let sink = Fails {
             ok_chunks: 1,
             panics: true,
-            rows: 0,
         };
         let out = run(&plan, sink, &mut |_| {});
         std::panic::set_hook(prev);

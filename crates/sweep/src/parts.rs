@@ -9,12 +9,12 @@
 //! temporary and unusable ones, and computes only the missing parts.
 //!
 //! Parts are fixed ranges of run_id: multiples of [`part_runs`] (a power-of-two fraction of
-//! [`ROW_GROUP_ROWS`](splash_output::ROW_GROUP_ROWS) for a costly model, a power-of-two multiple of it for a cheap one),
-//! clipped to the run's range. So a part is never cut by how far an earlier session got, and
-//! a resumed run knows every part's range before it looks. Inside a part the row groups end on
-//! the final table's grid (multiples of [`ROW_GROUP_ROWS`](splash_output::ROW_GROUP_ROWS)): a part of a cheap model is whole
-//! row groups of the final table, which the join copies without decoding, and a table that is
-//! one part is not copied at all.
+//! a row group for a costly model, a power-of-two multiple of it for a cheap one), clipped to
+//! the run's range. So a part is never cut by how far an earlier session got, and a resumed
+//! run knows every part's range before it looks. Inside a part the row groups end on the final
+//! table's grid (multiples of [`ROW_GROUP_ROWS`](splash_output::ROW_GROUP_ROWS)): a part of a
+//! cheap model is whole row groups of the final table, which the join copies without
+//! decoding, and a table that is one part is not copied at all.
 
 use std::collections::VecDeque;
 use std::fs::File;
@@ -47,9 +47,9 @@ pub const PART_WORK_S: f64 = 10.0;
 const LOCK_FILE: &str = "lock";
 
 /// Runs per part for models whose mean cost hint is `mean_cost_s` seconds a run: the
-/// largest of 1, 2, 4, …, 2^17 ([`ROW_GROUP_ROWS`](splash_output::ROW_GROUP_ROWS)), then 2, 4, 8, … row groups, whose work
-/// is at most [`PART_WORK_S`] (one run at least), so that parts tile the final table's row
-/// groups exactly.
+/// largest power of two (one run at least) whose work is at most [`PART_WORK_S`]: 1, 2, …,
+/// 2^17 runs (a row group, [`ROW_GROUP_ROWS`](splash_output::ROW_GROUP_ROWS)), then 2, 4, 8,
+/// … row groups, so that parts tile the final table's row groups exactly.
 ///
 /// ```
 /// use splash_output::ROW_GROUP_ROWS;
