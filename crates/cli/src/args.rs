@@ -182,6 +182,15 @@ pub(crate) enum SurrogateCommand {
     },
 }
 
+/// `--part-runs`: a whole number of runs, at least one.
+fn runs_per_part(text: &str) -> Result<u64, String> {
+    match text.parse::<u64>() {
+        Ok(n) if n >= 1 => Ok(n),
+        Ok(_) => Err("a part holds at least 1 run".to_string()),
+        Err(_) => Err(format!("{text:?} is not a whole number of runs")),
+    }
+}
+
 /// `splash run`'s arguments.
 #[derive(clap::Args, Debug)]
 pub(crate) struct RunArgs {
@@ -205,7 +214,7 @@ pub(crate) struct RunArgs {
     /// about ten seconds of work by the models' cost hints; a cheap model's run of up to
     /// 8 Mi runs is one part). A resume must be given the same number: parts of another size
     /// are discarded and computed again.
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, value_name = "N", value_parser = runs_per_part)]
     pub(crate) part_runs: Option<u64>,
     /// No progress bar; only the final report.
     #[arg(long)]
