@@ -123,9 +123,11 @@ impl LazyDense {
 /// step and refined by Brent's root finder on its interpolant.
 pub(super) struct Events<'a> {
     hot: &'a Hot,
-    /// The latest step and the one before it.
-    cur: Option<LazyDense>,
-    prev: Option<LazyDense>,
+    /// The latest step (`steps[latest]`) and the one before it (the other), each written once
+    /// where it stays: a step with its dense output is most of a kilobyte, and moving the
+    /// latest into the other slot at every step was a tenth of a batched run.
+    steps: [Option<LazyDense>; 2],
+    latest: usize,
     maxima: [Maxima; 4],
     n_maxima: usize,
     zeros: Zeros,
@@ -148,8 +150,8 @@ impl<'a> Events<'a> {
         let wet = hot.formulation == Formulation::LowerSurface;
         let mut ev = Events {
             hot,
-            cur: None,
-            prev: None,
+            steps: [None; 2],
+            latest: 1,
             maxima: [
                 Maxima::new(Quantity::Accel),
                 Maxima::new(Quantity::Pressure),
@@ -175,13 +177,12 @@ impl<'a> Events<'a> {
 
     /// The dense output of whichever of the last two steps covers s.
     fn dense_at(&mut self, s: f64) -> &Dense<4> {
-        let in_prev = matches!(&self.cur, Some(c) if s < c.step.t0()) && self.prev.is_some();
-        let d = if in_prev {
-            &mut self.prev
-        } else {
-            &mut self.cur
-        };
-        d.as_mut()
+        let (cur, prev) = (self.latest, self.latest ^ 1);
+        let in_prev =
+            matches!(&self.steps[cur], Some(c) if s < c.step.t0()) && self.steps[prev].is_some();
+        let k = if in_prev { prev } else { cur };
+        self.steps[k]
+            .as_mut()
             .expect("a step has arrived")
             .get(self.hot, &mut self.evals)
     }
@@ -203,8 +204,8 @@ impl<'a> Events<'a> {
     }
 
     pub(super) fn step(&mut self, d: &Step<4>, x: &[f64; 4]) {
-        self.prev = self.cur.take();
-        self.cur = Some(LazyDense::new(*d));
+        self.latest ^= 1;
+        self.steps[self.latest] = Some(LazyDense::new(*d));
         let s1 = d.t1();
         let hot = self.hot;
         let c = hot.core(x);
@@ -262,13 +263,13 @@ impl<'a> Events<'a> {
         if crossed {
             // The first five crossings are located now; later ones are kept as their step, and
             // only the last five of the window are located at the end.
-            let mut step = self.cur.expect("set above");
             if self.zeros.n < 5 {
+                let mut step = self.steps[self.latest].take().expect("set above");
                 let t = self.crossing(&mut step);
-                self.cur = Some(step);
+                self.steps[self.latest] = Some(step);
                 self.zeros.push(t);
             } else {
-                self.pending[self.zeros.n % 5] = Some(step);
+                self.pending[self.zeros.n % 5] = self.steps[self.latest];
                 self.zeros.push(f64::NAN);
             }
         }
@@ -313,7 +314,7 @@ impl<'a> Events<'a> {
     /// then a little down): they are searched too, and the end itself is a candidate for the
     /// largest value (not a local maximum).
     fn finish_maxima(&mut self) {
-        if self.cur.is_none() {
+        if self.steps[self.latest].is_none() {
             return;
         }
         for i in 0..self.n_maxima {
