@@ -76,6 +76,18 @@ macro_rules! outputs {
                 match o { $( Output::$id => &mut self.$field, )+ }
             }
         }
+
+        impl Record {
+            /// The first output that is a non-finite number, in table order, if any: a run
+            /// that produced one diverged. Field by field (every run asks it, and an index by
+            /// `Output` is a jump through a match).
+            pub fn first_non_finite(&self) -> Option<(Output, f64)> {
+                $( if let Some(v) = self.$field && !v.is_finite() {
+                    return Some((Output::$id, v));
+                } )+
+                None
+            }
+        }
     };
 }
 
@@ -187,12 +199,6 @@ impl Record {
         Output::ALL.map(|o| self[o])
     }
 
-    /// The first output that is a non-finite number, if any: a run that produced one diverged.
-    pub fn first_non_finite(&self) -> Option<(Output, f64)> {
-        Output::ALL
-            .into_iter()
-            .find_map(|o| self[o].filter(|v| !v.is_finite()).map(|v| (o, v)))
-    }
 }
 
 #[cfg(test)]
@@ -218,5 +224,11 @@ mod tests {
         assert_eq!(r.first_non_finite(), None);
         r.f_late_hz = Some(f64::NAN);
         assert!(matches!(r.first_non_finite(), Some((Output::FLate, v)) if v.is_nan()));
+        r.first_peak_g = Some(f64::NEG_INFINITY);
+        assert_eq!(
+            r.first_non_finite(),
+            Some((Output::FirstPeakG, f64::NEG_INFINITY)),
+            "the first in table order"
+        );
     }
 }
