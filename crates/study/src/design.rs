@@ -22,7 +22,7 @@
 use std::fmt;
 use std::sync::{Arc, OnceLock};
 
-use rand::{Rng, SeedableRng};
+use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use splash_core::Case;
 
@@ -481,11 +481,11 @@ impl Stream {
     fn uniforms(&self, index: u64) -> [f64; N_INPUTS] {
         let mut rng = ChaCha8Rng::from_seed(self.key);
         rng.set_stream(index);
-        let mut u = [0.0; N_INPUTS];
-        for x in &mut u {
-            *x = open01(rng.next_u64());
-        }
-        u
+        // The words in one copy out of the generator's buffer: the next_u64 sequence, word
+        // for word (two little-endian u32 outputs each).
+        let mut words = [0u64; N_INPUTS];
+        rng.fill(&mut words[..]);
+        words.map(open01)
     }
 
     fn permutation_keys(&self) -> [[u64; ROUNDS]; N_INPUTS] {
