@@ -294,13 +294,25 @@ fn check_and_run_say_what_a_study_will_cost() {
     let o = splash(&["check", &study()]);
     let said = text(&o);
     assert!(o.status.success(), "{said}");
+    // 16 runs are one part, which becomes the table: no join, so no peak above the table.
     assert!(
-        said.contains("estimate   16 runs, about ") && said.contains("at the peak of the join"),
+        said.contains("estimate   16 runs, about ") && said.contains("(one part, no join; "),
         "{said}"
     );
     let dir = scratch("flags-estimate");
     let o = splash(&["run", &study(), "--out", dir.to_str().unwrap()]);
     assert!(text(&o).contains("estimate: 16 runs"), "{}", text(&o));
+    // In parts of 4 runs the join doubles the table for a moment.
+    let o = splash(&[
+        "run",
+        &study(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--part-runs",
+        "4",
+        "--force",
+    ]);
+    assert!(text(&o).contains("at the peak of the join"), "{}", text(&o));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

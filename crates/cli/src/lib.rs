@@ -209,7 +209,7 @@ fn run_command(args: RunArgs) -> Result<i32> {
     let threads = opts
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let estimate = preflight::Preflight::of(&study, &args.out, threads);
+    let estimate = preflight::Preflight::of(&study, &args.out, threads, args.part_runs);
     if !args.quiet {
         eprintln!("estimate: {}", estimate.line());
     }
@@ -443,7 +443,7 @@ fn check(study: &Study) {
     }
     println!("  runs       {}", n.saturating_mul(m));
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let estimate = preflight::Preflight::of(study, Path::new("results"), threads);
+    let estimate = preflight::Preflight::of(study, Path::new("results"), threads, None);
     println!(
         "  estimate   {} (on {threads} threads, into results/)",
         estimate.line()

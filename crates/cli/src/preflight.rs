@@ -16,7 +16,8 @@ pub struct Preflight {
     /// before compression (zstd makes the file smaller; 77 bytes a row were measured on a
     /// rigid sphere study where this gives 136).
     pub bytes: u64,
-    /// At the peak of the join: the parts and the joined table side by side.
+    /// At the peak of the join: the parts and the joined table side by side; the table alone
+    /// when the run is one part, which becomes the table without a join.
     pub peak_bytes: u64,
     /// About the wall time on `threads` workers, s, from the models' cost hints at the first
     /// point.
@@ -26,8 +27,9 @@ pub struct Preflight {
 }
 
 impl Preflight {
-    /// The estimate for `study` written under `out` on `threads` workers.
-    pub fn of(study: &Study, out: &Path, threads: usize) -> Preflight {
+    /// The estimate for `study` written under `out` on `threads` workers, in parts of
+    /// `part_runs` runs (`--part-runs`; by default the sweep's own choice).
+    pub fn of(study: &Study, out: &Path, threads: usize, part_runs: Option<u64>) -> Preflight {
         let runs = study.n_points().saturating_mul(study.models().len() as u64);
         let filled = study
             .models()
@@ -51,10 +53,16 @@ impl Preflight {
                 .map(|m| m.cost_hint_s(&case))
                 .sum()
         };
+        let n_models = study.models().len().max(1) as f64;
+        let part = part_runs.unwrap_or_else(|| splash_sweep::part_runs(per_point / n_models));
         Preflight {
             runs,
             bytes,
-            peak_bytes: bytes.saturating_mul(2),
+            peak_bytes: if runs <= part {
+                bytes
+            } else {
+                bytes.saturating_mul(2)
+            },
             seconds: per_point * study.n_points() as f64 / threads.max(1) as f64,
             free: free_space(out),
         }
@@ -69,11 +77,15 @@ impl Preflight {
             t if self.seconds < 1.0 => t,
             t => format!("about {t}"),
         };
+        let peak = if self.peak_bytes > self.bytes {
+            format!("{} at the peak of the join", size(self.peak_bytes))
+        } else {
+            "one part, no join".to_owned()
+        };
         format!(
-            "{} runs, about {} on disk ({} at the peak of the join; {free}), {time}",
+            "{} runs, about {} on disk ({peak}; {free}), {time}",
             self.runs,
             size(self.bytes),
-            size(self.peak_bytes),
         )
     }
 
@@ -158,5 +170,11 @@ mod tests {
             "{}",
             p.line()
         );
+        let one_part = Preflight {
+            peak_bytes: 600,
+            ..p
+        };
+        assert!(!one_part.too_big());
+        assert!(one_part.line().contains("600 B on disk (one part, no join; 1.0 kB free)"));
     }
 }
