@@ -175,6 +175,10 @@ mod tests {
             ..p
         };
         assert!(!one_part.too_big());
-        assert!(one_part.line().contains("600 B on disk (one part, no join; 1.0 kB free)"));
+        assert!(
+            one_part
+                .line()
+                .contains("600 B on disk (one part, no join; 1.0 kB free)")
+        );
     }
 }

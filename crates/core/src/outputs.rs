@@ -198,7 +198,6 @@ impl Record {
     pub fn values(&self) -> [Option<f64>; N_OUTPUTS] {
         Output::ALL.map(|o| self[o])
     }
-
 }
 
 #[cfg(test)]
