@@ -11,10 +11,13 @@ Martin & Moyce times.
 
     python3 -m pip install pysph    # needs Cython, NumPy and a C compiler
     python3 benches/baselines/pysph_dam_break.py [OUTPUT_DIR]
+
+Without OUTPUT_DIR, PySPH's files go to a temporary directory that is removed afterwards.
 """
 
 import json
 import sys
+import tempfile
 
 import numpy as np
 from pysph.examples.dam_break_2d import DamBreak2D
@@ -35,7 +38,14 @@ class Baseline(DamBreak2D):
 
 
 def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else "pysph_dam_break_output"
+    if len(sys.argv) > 1:
+        run(sys.argv[1])
+    else:
+        with tempfile.TemporaryDirectory(prefix="pysph_dam_break_") as out:
+            run(out)
+
+
+def run(out):
     sys.argv = [sys.argv[0], "-d", out, "--no-openmp", "-q"]
     app = Baseline(fname="dam_break_2d")
     app.run()
