@@ -133,14 +133,11 @@ where
             let previous = pending.take();
             let (rows, wrote) = rayon::join(
                 || run_chunk(plan, start..end),
-                || write_chunk(&mut sink, previous),
+                || write_chunk(&mut sink, previous, &mut written),
             );
-            match wrote {
-                Ok(n) => written += n,
-                Err(e) => {
-                    failed = Some(e);
-                    break 'ranges; // the rows computed meanwhile are dropped with the error
-                }
+            if let Err(e) = wrote {
+                failed = Some(e);
+                break 'ranges; // the rows computed meanwhile are dropped with the error
             }
             for r in &rows {
                 tally.by_status[r.status as usize] += 1;
@@ -152,10 +149,7 @@ where
         }
     }
     if failed.is_none() {
-        match write_chunk(&mut sink, pending.take()) {
-            Ok(n) => written += n,
-            Err(e) => failed = Some(e),
-        }
+        failed = write_chunk(&mut sink, pending.take(), &mut written).err();
     }
     match failed {
         None => {
@@ -166,21 +160,27 @@ where
             debug_assert_eq!(written, tally.runs);
             Ok((sink, tally))
         }
-        Some(RunnerError::Sink { source, .. }) => Err(RunnerError::Sink { written, source }),
         Some(e) => Err(e),
     }
 }
 
-/// Hands `rows` (if any) to the sink: how many were written, or the sink's error (with a
-/// count the caller fills in), or [`RunnerError::WriterPanicked`] if it panicked.
+/// Hands `rows` (if any) to the sink and counts them into `written`; the sink's error with
+/// the rows written before it, or [`RunnerError::WriterPanicked`] if it panicked.
 fn write_chunk<S: RowSink>(
     sink: &mut S,
     rows: Option<Vec<Row>>,
-) -> Result<u64, RunnerError<S::Error>> {
-    let Some(rows) = rows else { return Ok(0) };
+    written: &mut u64,
+) -> Result<(), RunnerError<S::Error>> {
+    let Some(rows) = rows else { return Ok(()) };
     match catch_unwind(AssertUnwindSafe(|| sink.write_rows(&rows))) {
-        Ok(Ok(())) => Ok(rows.len() as u64),
-        Ok(Err(source)) => Err(RunnerError::Sink { written: 0, source }),
+        Ok(Ok(())) => {
+            *written += rows.len() as u64;
+            Ok(())
+        }
+        Ok(Err(source)) => Err(RunnerError::Sink {
+            written: *written,
+            source,
+        }),
         Err(_) => Err(RunnerError::WriterPanicked),
     }
 }
