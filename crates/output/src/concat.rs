@@ -27,7 +27,6 @@ use parquet::file::metadata::{
     PageIndexPolicy, ParquetMetaData, ParquetMetaDataBuilder, ParquetMetaDataReader,
     ParquetMetaDataWriter,
 };
-use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
 
 use crate::atomic::PartialFile;
@@ -148,12 +147,10 @@ pub fn adopt_runs(
             "the piece's parquet schema differs from the runs table's",
         ));
     }
-    let grid = ROW_GROUP_ROWS as u64;
     let mut start = runs.start;
     for (i, rg) in meta.row_groups().iter().enumerate() {
         let end = start + rg.num_rows().max(0) as u64;
-        let on_grid = ((start / grid + 1) * grid).min(runs.end) == end;
-        if !on_grid {
+        if grid_group(start / ROW_GROUP_ROWS as u64, &runs) != (start..end) {
             return Err(OutputError::schema(
                 piece,
                 "run_id",
@@ -171,9 +168,7 @@ pub fn adopt_runs(
     }
     // The key-value pairs as a writer sets them: the pairs, then `ARROW:schema` from the
     // schema that carries them.
-    let mut props = WriterProperties::builder()
-        .set_key_value_metadata(Some(crate::file_key_values(&metadata)))
-        .build();
+    let mut props = writer_properties(&schema, &metadata);
     add_encoded_arrow_schema_to_metadata(&schema, &mut props);
     let meta = ParquetMetaDataBuilder::new_from_metadata(meta)
         .set_key_value_metadata(props.key_value_metadata().cloned())
@@ -204,6 +199,13 @@ pub fn adopt_runs(
     .commit(&file)
 }
 
+/// The runs of row group `g` of the grid ([`ROW_GROUP_ROWS`] run_ids each) within a table
+/// of the runs `table`.
+fn grid_group(g: u64, table: &Range<u64>) -> Range<u64> {
+    let r = ROW_GROUP_ROWS as u64;
+    (g * r).max(table.start)..((g + 1) * r).min(table.end)
+}
+
 /// A group of the grid being encoded from decoded rows.
 struct Pending {
     group: u64,
@@ -226,8 +228,7 @@ impl Join<'_> {
 
     /// The runs of grid group `g` within the table.
     fn group_range(&self, g: u64) -> Range<u64> {
-        let r = ROW_GROUP_ROWS as u64;
-        (g * r).max(self.total.start)..((g + 1) * r).min(self.total.end)
+        grid_group(g, &self.total)
     }
 
     fn piece(&mut self, path: &Path, piece_runs: &Range<u64>) -> Result<(), OutputError> {
