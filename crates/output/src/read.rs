@@ -346,7 +346,7 @@ impl<'a> Columns<'a> {
     ) -> Result<(), OutputError> {
         if self.all_null(output) {
             // Nothing to collect. The type and the row count are checked as a read would.
-            self.reader(&[output], Some(&DataType::Float64))?;
+            self.roots(&[output], Some(&DataType::Float64))?;
             let rows = self.footer.metadata().file_metadata().num_rows();
             if usize::try_from(rows).ok() != Some(codes.len()) {
                 return Err(OutputError::schema(
