@@ -530,19 +530,17 @@ pub fn run_study(
 }
 
 /// summary.parquet and peak_g.png next to a finished runs.parquet: what `splash run` and
-/// `splash merge` both do once the runs are in one table. On the current rayon pool.
+/// `splash merge` both do once the runs are in one table (of `n_runs` rows). On the current
+/// rayon pool.
 fn summarize(
     study: &Study,
     runs: &Path,
+    n_runs: u64,
     metadata: Vec<(String, String)>,
 ) -> Result<(PathBuf, Option<PathBuf>, Option<PathBuf>)> {
     // The figure reads runs.parquet on its own while the summary reduces it, on the current
     // pool, when two columns of values fit in memory at once (each holds one, 8 bytes a run);
     // one after the other above that.
-    let n_runs: u64 = splash_output::row_group_rows(runs)
-        .context("reading the runs table's footer")?
-        .iter()
-        .sum();
     let summary = || {
         write_summary(
             runs,

@@ -57,8 +57,12 @@ pub fn merge(dir: &Path, json: bool) -> Result<i32> {
     }
 
     let done = merge_shards(&t, dir, &manifest, &pieces)?;
-    let (summary, figure, sobol) =
-        crate::summarize(&study, &done.table, summary_metadata(&done.metadata))?;
+    let (summary, figure, sobol) = crate::summarize(
+        &study,
+        &done.table,
+        done.tally.runs,
+        summary_metadata(&done.metadata),
+    )?;
     let report = crate::RunReport {
         tally: done.tally,
         computed: 0,

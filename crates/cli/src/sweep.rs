@@ -228,8 +228,14 @@ pub fn run_whole(
     let target = TableTarget::whole(&dir, t.total_runs());
     let done = compute_table(&t, &target, &opts, &mut reporter(progress, asked_resume))?;
     // The tables after the runs take as many cores as the runs did.
-    let (summary, figure, sobol) = pool(opts.threads)?
-        .install(|| crate::summarize(study, &done.table, summary_metadata(&done.metadata)))?;
+    let (summary, figure, sobol) = pool(opts.threads)?.install(|| {
+        crate::summarize(
+            study,
+            &done.table,
+            done.tally.runs,
+            summary_metadata(&done.metadata),
+        )
+    })?;
     Ok(crate::RunReport {
         tally: done.tally,
         computed: done.tally.runs - done.kept,
