@@ -156,15 +156,7 @@ pub(super) fn trial<R: Real, const N: usize>(
     atol: &[R; N],
 ) -> ([R; N], R) {
     use tableau::*;
-    let Stages {
-        k6,
-        k7,
-        k8,
-        k9,
-        k10,
-        k11,
-        k12,
-    } = k;
+    let (k6, k7, k8, k9, k10, k11, k12) = (&k.k6, &k.k7, &k.k8, &k.k9, &k.k10, &k.k11, &k.k12);
     let zero = R::splat(0.0);
     let mut slope = [zero; N];
     let mut y1 = *y;
